@@ -286,7 +286,9 @@ impl<'g> AStar<'g> {
                 let ng = if diagonal { (gs, gd + 1) } else { (gs + 1, gd) };
                 if self.seen[j] == stamp {
                     let old = self.g[j];
-                    if Length::new(ng.0 as u64, ng.1 as u64) >= Length::new(old.0 as u64, old.1 as u64) {
+                    if Length::new(ng.0 as u64, ng.1 as u64)
+                        >= Length::new(old.0 as u64, old.1 as u64)
+                    {
                         continue;
                     }
                 }
@@ -348,7 +350,9 @@ pub fn astar(
     conn: Connectivity,
     heuristic: Heuristic,
 ) -> Result<Option<Route>, RouteError> {
-    AStar::new(grid, conn).with_heuristic(heuristic).route(from, to)
+    AStar::new(grid, conn)
+        .with_heuristic(heuristic)
+        .route(from, to)
 }
 
 /// Breadth-first distances (in steps) from `from` to every cell under `conn`;
@@ -461,10 +465,27 @@ mod tests {
     #[test]
     fn errors_for_bad_end_points() {
         let g = Grid::from_ascii(".#").unwrap();
-        let e = astar(&g, Cell::new(0, 0), Cell::new(0, 5), Connectivity::Eight, Heuristic::Euclidean);
+        let e = astar(
+            &g,
+            Cell::new(0, 0),
+            Cell::new(0, 5),
+            Connectivity::Eight,
+            Heuristic::Euclidean,
+        );
         assert!(matches!(e, Err(RouteError::OutOfBounds { .. })));
-        let e = astar(&g, Cell::new(0, 1), Cell::new(0, 0), Connectivity::Eight, Heuristic::Euclidean);
-        assert_eq!(e, Err(RouteError::Blocked { cell: Cell::new(0, 1) }));
+        let e = astar(
+            &g,
+            Cell::new(0, 1),
+            Cell::new(0, 0),
+            Connectivity::Eight,
+            Heuristic::Euclidean,
+        );
+        assert_eq!(
+            e,
+            Err(RouteError::Blocked {
+                cell: Cell::new(0, 1)
+            })
+        );
     }
 
     #[test]
@@ -472,7 +493,13 @@ mod tests {
         let g = Grid::from_ascii(".#.\n.#.").unwrap();
         let mut s = AStar::new(&g, Connectivity::Eight);
         assert_eq!(s.route(Cell::new(0, 0), Cell::new(0, 2)).unwrap(), None);
-        assert_eq!(s.length(Cell::new(0, 0), Cell::new(1, 0)).unwrap(), Some(Length::STRAIGHT));
-        assert_eq!(s.length(Cell::new(0, 0), Cell::new(0, 0)).unwrap(), Some(Length::ZERO));
+        assert_eq!(
+            s.length(Cell::new(0, 0), Cell::new(1, 0)).unwrap(),
+            Some(Length::STRAIGHT)
+        );
+        assert_eq!(
+            s.length(Cell::new(0, 0), Cell::new(0, 0)).unwrap(),
+            Some(Length::ZERO)
+        );
     }
 }

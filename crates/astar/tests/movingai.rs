@@ -4,7 +4,7 @@
 //! with a message when that folder is absent.
 
 use boustro_astar::{AStar, Heuristic};
-use boustro_grid::io::{read_map, ReadOptions};
+use boustro_grid::io::{ReadOptions, read_map};
 use boustro_grid::{Cell, Connectivity};
 use std::path::PathBuf;
 
@@ -15,7 +15,10 @@ fn shared_maps() -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("SKIPPED: shared maps not found at {} (set BOUSTRO_SHARED_MAPS)", dir.display());
+        eprintln!(
+            "SKIPPED: shared maps not found at {} (set BOUSTRO_SHARED_MAPS)",
+            dir.display()
+        );
         None
     }
 }
@@ -56,9 +59,13 @@ fn check(map: &str, scen: &str, step: usize) -> usize {
         for (k, s) in scens.iter().enumerate().filter(|(k, _)| k % step == 0) {
             let got = search.route(s.start, s.goal).unwrap();
             if s.optimal == 0.0 && s.start != s.goal {
-                assert!(got.is_none(), "{map} #{k}: expected unreachable, got {got:?}");
+                assert!(
+                    got.is_none(),
+                    "{map} #{k}: expected unreachable, got {got:?}"
+                );
             } else {
-                let r = got.unwrap_or_else(|| panic!("{map} #{k}: no path, expected {}", s.optimal));
+                let r =
+                    got.unwrap_or_else(|| panic!("{map} #{k}: no path, expected {}", s.optimal));
                 let len = r.length.to_f64();
                 assert!(
                     (len - s.optimal).abs() <= 1e-5 * s.optimal.max(1.0),
@@ -98,17 +105,34 @@ fn rmtst01_every_scenario_including_unreachable() {
 
 #[test]
 fn mapf_32x32_every_scenario() {
-    for name in ["empty-32-32", "random-32-32-10", "maze-32-32-2", "room-32-32-4"] {
-        check(&format!("mapf/{name}.map"), &format!("mapf/{name}-random-1.scen"), 1);
+    for name in [
+        "empty-32-32",
+        "random-32-32-10",
+        "maze-32-32-2",
+        "room-32-32-4",
+    ] {
+        check(
+            &format!("mapf/{name}.map"),
+            &format!("mapf/{name}-random-1.scen"),
+            1,
+        );
     }
 }
 
 #[test]
 fn boston_sample_crlf() {
-    check("movingai/Boston_0_256.map", "movingai/Boston_0_256.map.scen", 10);
+    check(
+        "movingai/Boston_0_256.map",
+        "movingai/Boston_0_256.map.scen",
+        10,
+    );
 }
 
 #[test]
 fn maze512_sample() {
-    check("movingai/maze512-32-9.map", "movingai/maze512-32-9.map.scen", 40);
+    check(
+        "movingai/maze512-32-9.map",
+        "movingai/maze512-32-9.map.scen",
+        40,
+    );
 }

@@ -45,7 +45,9 @@ impl Cell {
 
     /// Chebyshev distance: 1 for every one of the eight neighbours.
     pub fn chebyshev(self, other: Cell) -> u32 {
-        self.row.abs_diff(other.row).max(self.col.abs_diff(other.col))
+        self.row
+            .abs_diff(other.row)
+            .max(self.col.abs_diff(other.col))
     }
 
     /// Manhattan distance.

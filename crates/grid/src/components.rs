@@ -69,7 +69,12 @@ impl Components {
 
 /// Four-connected flood fill from dense index `from`; `claim(j)` marks a cell and
 /// returns false if it was already marked. Returns how many cells were claimed.
-fn flood(grid: &Grid, from: usize, stack: &mut Vec<usize>, mut claim: impl FnMut(usize) -> bool) -> usize {
+fn flood(
+    grid: &Grid,
+    from: usize,
+    stack: &mut Vec<usize>,
+    mut claim: impl FnMut(usize) -> bool,
+) -> usize {
     let cols = grid.cols() as usize;
     let mut n = 0;
     stack.clear();
@@ -115,7 +120,9 @@ pub fn reachable(grid: &Grid, start: Cell) -> Vec<bool> {
     let mut seen = vec![false; grid.len()];
     if grid.is_free(start) {
         let mut stack = Vec::new();
-        flood(grid, grid.index(start), &mut stack, |j| !std::mem::replace(&mut seen[j], true));
+        flood(grid, grid.index(start), &mut stack, |j| {
+            !std::mem::replace(&mut seen[j], true)
+        });
     }
     seen
 }

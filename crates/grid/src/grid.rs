@@ -16,7 +16,9 @@ pub enum GridError {
         found: usize,
     },
     /// A character that is neither free nor blocked.
-    #[error("line {line}, column {column}: unexpected character {found:?}, expected '.' (free) or '#' (blocked)")]
+    #[error(
+        "line {line}, column {column}: unexpected character {found:?}, expected '.' (free) or '#' (blocked)"
+    )]
     BadChar {
         /// 1-based line.
         line: usize,
@@ -176,7 +178,10 @@ impl Grid {
             .lines()
             .map(|l| l.strip_suffix('\r').unwrap_or(l))
             .collect();
-        let n = lines.iter().rposition(|l| !l.is_empty()).map_or(0, |i| i + 1);
+        let n = lines
+            .iter()
+            .rposition(|l| !l.is_empty())
+            .map_or(0, |i| i + 1);
         let lines = &lines[..n];
         let cols = lines.first().map_or(0, |l| l.chars().count());
         let mut g = Grid::try_new(lines.len() as u64, cols as u64, Self::DEFAULT_CELL_LIMIT)?;
@@ -416,7 +421,11 @@ mod tests {
             .collect();
         assert_eq!(n, vec![Cell::new(0, 0), Cell::new(1, 1)]);
         assert!(!g.can_step(Cell::new(0, 0), Cell::new(1, 1), Connectivity::Eight));
-        assert!(g.neighbours(Cell::new(0, 1), Connectivity::Eight).next().is_none());
+        assert!(
+            g.neighbours(Cell::new(0, 1), Connectivity::Eight)
+                .next()
+                .is_none()
+        );
     }
 
     #[test]

@@ -37,7 +37,9 @@ pub enum MapError {
         message: String,
     },
     /// The header asks for more cells than allowed.
-    #[error("{path}: {rows} x {cols} cells exceeds the limit of {limit} cells (raise it with the cell limit option if this is intended)")]
+    #[error(
+        "{path}: {rows} x {cols} cells exceeds the limit of {limit} cells (raise it with the cell limit option if this is intended)"
+    )]
     TooLarge {
         /// The file.
         path: PathBuf,
@@ -49,7 +51,9 @@ pub enum MapError {
         limit: u64,
     },
     /// The file's format could not be told from its name or contents.
-    #[error("{path}: unknown map format (expected a Moving AI .map file or ASCII rows of '.' and '#')")]
+    #[error(
+        "{path}: unknown map format (expected a Moving AI .map file or ASCII rows of '.' and '#')"
+    )]
     UnknownFormat {
         /// The file.
         path: PathBuf,
@@ -101,7 +105,11 @@ pub fn read_map(path: &Path, opts: ReadOptions) -> Result<Grid, MapError> {
     let format = match MapFormat::from_path(path) {
         Some(f) => f,
         None if bytes.starts_with(b"type") => MapFormat::MovingAi,
-        None if bytes.iter().all(|b| matches!(b, b'.' | b'#' | b'\n' | b'\r')) && !bytes.is_empty() => {
+        None if bytes
+            .iter()
+            .all(|b| matches!(b, b'.' | b'#' | b'\n' | b'\r'))
+            && !bytes.is_empty() =>
+        {
             MapFormat::Ascii
         }
         None => {
@@ -142,9 +150,7 @@ fn parse_err(path: &Path, line: usize, column: usize, message: impl Into<String>
 
 /// Lines without their `\n` or `\r\n`, numbered from 1 (no empty line after the last `\n`).
 fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l))
+    text.lines().enumerate().map(|(i, l)| (i + 1, l))
 }
 
 /// Parse the text of a Moving AI map. `path` names it in errors.
@@ -166,8 +172,12 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
     let mut next_header = |key: &str| -> Result<(usize, String), MapError> {
         loop {
             let Some((n, line)) = lines.next() else {
-                return Err(parse_err(path, text.lines().count() + 1, 1,
-                    format!("unexpected end of file (expected the header line `{key}`)")));
+                return Err(parse_err(
+                    path,
+                    text.lines().count() + 1,
+                    1,
+                    format!("unexpected end of file (expected the header line `{key}`)"),
+                ));
             };
             if line.trim().is_empty() {
                 continue;
@@ -175,27 +185,46 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
             let mut words = line.split_whitespace();
             let first = words.next().unwrap_or("");
             if first != key {
-                return Err(parse_err(path, n, 1, format!("expected `{key}`, found {:?}", line.trim())));
+                return Err(parse_err(
+                    path,
+                    n,
+                    1,
+                    format!("expected `{key}`, found {:?}", line.trim()),
+                ));
             }
             return Ok((n, words.collect::<Vec<_>>().join(" ")));
         }
     };
     let (n, kind) = next_header("type")?;
     if kind.is_empty() {
-        return Err(parse_err(path, n, 6, "expected a map type after `type` (for example `type octile`)"));
+        return Err(parse_err(
+            path,
+            n,
+            6,
+            "expected a map type after `type` (for example `type octile`)",
+        ));
     }
     let mut dim = |key: &str| -> Result<u64, MapError> {
         let (n, value) = next_header(key)?;
         value.parse::<u64>().map_err(|_| {
-            parse_err(path, n, key.len() + 2,
-                format!("expected a whole number after `{key}`, found {value:?}"))
+            parse_err(
+                path,
+                n,
+                key.len() + 2,
+                format!("expected a whole number after `{key}`, found {value:?}"),
+            )
         })
     };
     let height = dim("height")?;
     let width = dim("width")?;
     let (n, rest) = next_header("map")?;
     if !rest.is_empty() {
-        return Err(parse_err(path, n, 5, format!("expected nothing after `map`, found {rest:?}")));
+        return Err(parse_err(
+            path,
+            n,
+            5,
+            format!("expected nothing after `map`, found {rest:?}"),
+        ));
     }
     let mut grid = Grid::try_new(height, width, opts.max_cells).map_err(|e| match e {
         GridError::TooLarge { rows, cols, limit } => MapError::TooLarge {
@@ -212,8 +241,12 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
             if line.trim().is_empty() {
                 continue;
             }
-            return Err(parse_err(path, n, 1,
-                format!("found more than the {height} map rows the header declares")));
+            return Err(parse_err(
+                path,
+                n,
+                1,
+                format!("found more than the {height} map rows the header declares"),
+            ));
         }
         let mut col = 0u64;
         for (i, ch) in line.chars().enumerate() {
@@ -221,13 +254,23 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                 '.' | 'G' | 'S' => true,
                 '@' | 'O' | 'T' | 'W' => false,
                 other => {
-                    return Err(parse_err(path, n, i + 1, format!(
-                        "unexpected character {other:?} (expected '.', 'G', 'S' free or '@', 'O', 'T', 'W' blocked)")));
+                    return Err(parse_err(
+                        path,
+                        n,
+                        i + 1,
+                        format!(
+                            "unexpected character {other:?} (expected '.', 'G', 'S' free or '@', 'O', 'T', 'W' blocked)"
+                        ),
+                    ));
                 }
             };
             if col == width {
-                return Err(parse_err(path, n, i + 1,
-                    format!("row has more than the {width} columns the header declares")));
+                return Err(parse_err(
+                    path,
+                    n,
+                    i + 1,
+                    format!("row has more than the {width} columns the header declares"),
+                ));
             }
             if free {
                 grid.set_free(Cell::new(row as u32, col as u32), true);
@@ -235,14 +278,22 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
             col += 1;
         }
         if col != width {
-            return Err(parse_err(path, n, line.chars().count() + 1,
-                format!("row has {col} columns, expected {width} as the header declares")));
+            return Err(parse_err(
+                path,
+                n,
+                line.chars().count() + 1,
+                format!("row has {col} columns, expected {width} as the header declares"),
+            ));
         }
         row += 1;
     }
     if row != height {
-        return Err(parse_err(path, text.lines().count() + 1, 1,
-            format!("found {row} map rows, expected {height} as the header declares")));
+        return Err(parse_err(
+            path,
+            text.lines().count() + 1,
+            1,
+            format!("found {row} map rows, expected {height} as the header declares"),
+        ));
     }
     Ok(grid)
 }
@@ -256,10 +307,21 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
 /// assert_eq!(g.free_count(), 5);
 /// ```
 pub fn parse_ascii(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid, MapError> {
-    let rows = text.lines().filter(|l| !l.trim_end_matches('\r').is_empty()).count() as u64;
-    let cols = text.lines().next().map_or(0, |l| l.trim_end_matches('\r').chars().count()) as u64;
+    let rows = text
+        .lines()
+        .filter(|l| !l.trim_end_matches('\r').is_empty())
+        .count() as u64;
+    let cols = text
+        .lines()
+        .next()
+        .map_or(0, |l| l.trim_end_matches('\r').chars().count()) as u64;
     if rows == 0 {
-        return Err(parse_err(path, 1, 1, "empty map (expected rows of '.' and '#')"));
+        return Err(parse_err(
+            path,
+            1,
+            1,
+            "empty map (expected rows of '.' and '#')",
+        ));
     }
     if rows.saturating_mul(cols) > opts.max_cells {
         return Err(MapError::TooLarge {
@@ -270,10 +332,26 @@ pub fn parse_ascii(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid, M
         });
     }
     Grid::from_ascii(text).map_err(|e| match e {
-        GridError::RaggedRow { line, expected, found } => parse_err(path, line, found.min(expected) + 1,
-            format!("row has {found} columns, expected {expected} like the first row")),
-        GridError::BadChar { line, column, found } => parse_err(path, line, column,
-            format!("unexpected character {found:?} (expected '.' free or '#' blocked)")),
+        GridError::RaggedRow {
+            line,
+            expected,
+            found,
+        } => parse_err(
+            path,
+            line,
+            found.min(expected) + 1,
+            format!("row has {found} columns, expected {expected} like the first row"),
+        ),
+        GridError::BadChar {
+            line,
+            column,
+            found,
+        } => parse_err(
+            path,
+            line,
+            column,
+            format!("unexpected character {found:?} (expected '.' free or '#' blocked)"),
+        ),
         other => parse_err(path, 1, 1, other.to_string()),
     })
 }
@@ -287,7 +365,12 @@ pub fn parse_ascii(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid, M
 /// ```
 pub fn to_movingai(grid: &Grid) -> String {
     let mut s = String::new();
-    let _ = write!(s, "type octile\nheight {}\nwidth {}\nmap\n", grid.rows(), grid.cols());
+    let _ = write!(
+        s,
+        "type octile\nheight {}\nwidth {}\nmap\n",
+        grid.rows(),
+        grid.cols()
+    );
     s.push_str(&grid.to_ascii().replace('#', "@"));
     s
 }
@@ -303,29 +386,58 @@ mod tests {
     #[test]
     fn header_errors_name_line_and_expectation() {
         let e = p("").unwrap_err().to_string();
-        assert!(e.contains("unexpected end of file") && e.contains("`type`"), "{e}");
+        assert!(
+            e.contains("unexpected end of file") && e.contains("`type`"),
+            "{e}"
+        );
         let e = p("type octile\nheight x\n").unwrap_err().to_string();
-        assert_eq!(e, "t.map:2:8: expected a whole number after `height`, found \"x\"");
+        assert_eq!(
+            e,
+            "t.map:2:8: expected a whole number after `height`, found \"x\""
+        );
         let e = p("type octile\nwidth 3\n").unwrap_err().to_string();
         assert!(e.starts_with("t.map:2:1: expected `height`"), "{e}");
     }
 
     #[test]
     fn row_count_and_width_must_match_header() {
-        let e = p("type octile\nheight 2\nwidth 2\nmap\n..\n").unwrap_err().to_string();
+        let e = p("type octile\nheight 2\nwidth 2\nmap\n..\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("found 1 map rows, expected 2"), "{e}");
-        let e = p("type octile\nheight 1\nwidth 2\nmap\n...\n").unwrap_err().to_string();
-        assert_eq!(e, "t.map:5:3: row has more than the 2 columns the header declares");
-        let e = p("type octile\nheight 1\nwidth 3\nmap\n..\n").unwrap_err().to_string();
-        assert_eq!(e, "t.map:5:3: row has 2 columns, expected 3 as the header declares");
-        let e = p("type octile\nheight 1\nwidth 2\nmap\n..\n..\n").unwrap_err().to_string();
+        let e = p("type octile\nheight 1\nwidth 2\nmap\n...\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "t.map:5:3: row has more than the 2 columns the header declares"
+        );
+        let e = p("type octile\nheight 1\nwidth 3\nmap\n..\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "t.map:5:3: row has 2 columns, expected 3 as the header declares"
+        );
+        let e = p("type octile\nheight 1\nwidth 2\nmap\n..\n..\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("more than the 1 map rows"), "{e}");
     }
 
     #[test]
     fn huge_header_is_refused_before_allocating() {
         let e = p("type octile\nheight 1000000000\nwidth 1000000000\nmap\n").unwrap_err();
-        assert!(matches!(e, MapError::TooLarge { rows: 1_000_000_000, .. }), "{e}");
+        assert!(
+            matches!(
+                e,
+                MapError::TooLarge {
+                    rows: 1_000_000_000,
+                    ..
+                }
+            ),
+            "{e}"
+        );
     }
 
     #[test]
@@ -338,7 +450,10 @@ mod tests {
     #[test]
     fn ascii_errors() {
         let e = parse_ascii("..\n.x\n", Path::new("a.txt"), ReadOptions::default()).unwrap_err();
-        assert_eq!(e.to_string(), "a.txt:2:2: unexpected character 'x' (expected '.' free or '#' blocked)");
+        assert_eq!(
+            e.to_string(),
+            "a.txt:2:2: unexpected character 'x' (expected '.' free or '#' blocked)"
+        );
         let e = parse_ascii("", Path::new("a.txt"), ReadOptions::default()).unwrap_err();
         assert!(e.to_string().contains("empty map"));
     }

@@ -48,7 +48,9 @@ pub fn walk_line(a: Cell, b: Cell, mut visit: impl FnMut(Cell) -> bool) -> bool 
         let decision = (2 * ix + 1) * dy - (2 * iy + 1) * dx;
         if decision == 0 {
             // exact corner: touch both side cells, then the diagonal one
-            if !visit(Cell::new(y as u32, (x + sx) as u32)) || !visit(Cell::new((y + sy) as u32, x as u32)) {
+            if !visit(Cell::new(y as u32, (x + sx) as u32))
+                || !visit(Cell::new((y + sy) as u32, x as u32))
+            {
                 return false;
             }
             x += sx;

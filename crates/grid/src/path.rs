@@ -118,7 +118,8 @@ impl CoveragePath {
     pub fn push_leg(&mut self, kind: LegKind, cells: &[Cell]) {
         let first = self.cells.len() - 1;
         let skip = usize::from(cells.first() == Some(&self.end()));
-        self.cells.extend_from_slice(&cells[skip.min(cells.len())..]);
+        self.cells
+            .extend_from_slice(&cells[skip.min(cells.len())..]);
         self.legs.push(Leg {
             kind,
             first,

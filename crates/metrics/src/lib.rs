@@ -95,27 +95,48 @@ impl Validation {
     /// One line describing the problems found, or `valid`.
     pub fn summary(&self) -> String {
         if self.is_valid() {
-            return format!("valid: {} of {} reachable cells covered", self.covered, self.reachable);
+            return format!(
+                "valid: {} of {} reachable cells covered",
+                self.covered, self.reachable
+            );
         }
         let mut parts = Vec::new();
         if self.wrong_start {
             parts.push("walk does not begin at the start".to_string());
         }
-        let first = |v: &[BadStep]| v.first().map(|s| format!(" (first: step {} {} -> {})", s.index, s.from, s.to)).unwrap_or_default();
+        let first = |v: &[BadStep]| {
+            v.first()
+                .map(|s| format!(" (first: step {} {} -> {})", s.index, s.from, s.to))
+                .unwrap_or_default()
+        };
         if !self.jumps.is_empty() {
             parts.push(format!("{} jumps{}", self.jumps.len(), first(&self.jumps)));
         }
         if !self.obstacle_entries.is_empty() {
-            parts.push(format!("{} obstacle entries{}", self.obstacle_entries.len(), first(&self.obstacle_entries)));
+            parts.push(format!(
+                "{} obstacle entries{}",
+                self.obstacle_entries.len(),
+                first(&self.obstacle_entries)
+            ));
         }
         if !self.corner_cuts.is_empty() {
-            parts.push(format!("{} corner cuts{}", self.corner_cuts.len(), first(&self.corner_cuts)));
+            parts.push(format!(
+                "{} corner cuts{}",
+                self.corner_cuts.len(),
+                first(&self.corner_cuts)
+            ));
         }
         if self.missed_count > 0 {
-            parts.push(format!("{} reachable cells missed (first: {})", self.missed_count, self.missed[0]));
+            parts.push(format!(
+                "{} reachable cells missed (first: {})",
+                self.missed_count, self.missed[0]
+            ));
         }
         if !self.length_matches() {
-            parts.push(format!("reported length {} but walked {}", self.reported_length, self.walked_length));
+            parts.push(format!(
+                "reported length {} but walked {}",
+                self.reported_length, self.walked_length
+            ));
         }
         format!("invalid: {}", parts.join("; "))
     }
@@ -175,7 +196,9 @@ pub fn validate(grid: &Grid, path: &CoveragePath, reported_length: f64) -> Valid
         match (dr, dc) {
             (0, 1) | (1, 0) => {}
             (1, 1) if path.connectivity == Connectivity::Eight => {
-                if !grid.is_free(Cell::new(from.row, to.col)) || !grid.is_free(Cell::new(to.row, from.col)) {
+                if !grid.is_free(Cell::new(from.row, to.col))
+                    || !grid.is_free(Cell::new(to.row, from.col))
+                {
                     v.corner_cuts.push(step);
                 }
             }
@@ -290,7 +313,9 @@ impl Report {
                     TransitionKind::Shortest => t.shortest += 1,
                 },
             }
-            let unsafe_leg = lc.windows(2).any(|w| !step_is_legal(grid, w[0], w[1], path.connectivity));
+            let unsafe_leg = lc
+                .windows(2)
+                .any(|w| !step_is_legal(grid, w[0], w[1], path.connectivity));
             if unsafe_leg {
                 collisions += 1;
             }
@@ -318,19 +343,28 @@ impl Report {
             total_path,
             astar_transitions: t.astar,
             coverage_density_pct: ratio(free, total_path) * 100.0,
-            astar_transition_rate_pct: ratio(t.astar as f64, sweeps.saturating_sub(1) as f64) * 100.0,
+            astar_transition_rate_pct: ratio(t.astar as f64, sweeps.saturating_sub(1) as f64)
+                * 100.0,
             average_cell_length: ratio(intra, sweeps as f64),
             path_efficiency: ratio(free, total_path),
             free_cells: grid.free_count(),
             reachable_cells,
             covered_cells,
-            coverage_pct: if reachable_cells > 0 { covered_cells as f64 / reachable_cells as f64 * 100.0 } else { 100.0 },
+            coverage_pct: if reachable_cells > 0 {
+                covered_cells as f64 / reachable_cells as f64 * 100.0
+            } else {
+                100.0
+            },
             revisits,
             turns,
             turn_degrees,
             steps: cells.len().saturating_sub(1),
             lower_bound,
-            length_over_lower_bound: if lower_bound > 0.0 { total_path / lower_bound } else { 1.0 },
+            length_over_lower_bound: if lower_bound > 0.0 {
+                total_path / lower_bound
+            } else {
+                1.0
+            },
             transitions: t,
             collisions,
         }
@@ -343,7 +377,11 @@ fn step_is_legal(grid: &Grid, a: Cell, b: Cell, conn: Connectivity) -> bool {
     }
     match (a.row.abs_diff(b.row), a.col.abs_diff(b.col)) {
         (0, 1) | (1, 0) => true,
-        (1, 1) => conn == Connectivity::Eight && grid.is_free(Cell::new(a.row, b.col)) && grid.is_free(Cell::new(b.row, a.col)),
+        (1, 1) => {
+            conn == Connectivity::Eight
+                && grid.is_free(Cell::new(a.row, b.col))
+                && grid.is_free(Cell::new(b.row, a.col))
+        }
         _ => false,
     }
 }
@@ -400,13 +438,21 @@ mod tests {
     fn validator_catches_each_kind_of_violation() {
         let g = Grid::from_ascii("..#\n...\n...").unwrap();
         // corner cut: (0,1) -> (1,2) passes the blocked (0,2)
-        let p = path(Cell::new(0, 0), &[(0, 0), (0, 1), (1, 2)], Connectivity::Eight);
+        let p = path(
+            Cell::new(0, 0),
+            &[(0, 0), (0, 1), (1, 2)],
+            Connectivity::Eight,
+        );
         let v = validate(&g, &p, 1.0 + 2f64.sqrt());
         assert_eq!(v.corner_cuts.len(), 1);
         assert!(v.length_matches());
         assert!(!v.is_valid());
         // obstacle entry and a jump
-        let p = path(Cell::new(0, 0), &[(0, 0), (0, 2), (2, 2)], Connectivity::Eight);
+        let p = path(
+            Cell::new(0, 0),
+            &[(0, 0), (0, 2), (2, 2)],
+            Connectivity::Eight,
+        );
         let v = validate(&g, &p, 4.0);
         assert_eq!(v.obstacle_entries.len(), 1);
         assert_eq!(v.jumps.len(), 2);
@@ -425,7 +471,11 @@ mod tests {
     #[test]
     fn unreachable_cells_are_not_required() {
         let g = Grid::from_ascii("..#.\n..#.").unwrap();
-        let p = path(Cell::new(0, 0), &[(0, 0), (0, 1), (1, 1), (1, 0)], Connectivity::Four);
+        let p = path(
+            Cell::new(0, 0),
+            &[(0, 0), (0, 1), (1, 1), (1, 0)],
+            Connectivity::Four,
+        );
         let v = validate(&g, &p, 3.0);
         assert!(v.is_valid(), "{}", v.summary());
         assert_eq!(v.reachable, 4);
@@ -442,14 +492,32 @@ mod tests {
     fn revisits_and_collisions() {
         let g = Grid::from_ascii("...\n.#.").unwrap();
         let mut p = CoveragePath::new(Cell::new(0, 0), Connectivity::Eight);
-        p.push_leg(LegKind::Sweep { segment: 1 }, &[Cell::new(0, 0), Cell::new(0, 1), Cell::new(0, 2)]);
-        p.push_leg(LegKind::Transition { kind: TransitionKind::Straight }, &[Cell::new(0, 2), Cell::new(1, 2), Cell::new(1, 1), Cell::new(1, 0)]);
+        p.push_leg(
+            LegKind::Sweep { segment: 1 },
+            &[Cell::new(0, 0), Cell::new(0, 1), Cell::new(0, 2)],
+        );
+        p.push_leg(
+            LegKind::Transition {
+                kind: TransitionKind::Straight,
+            },
+            &[
+                Cell::new(0, 2),
+                Cell::new(1, 2),
+                Cell::new(1, 1),
+                Cell::new(1, 0),
+            ],
+        );
         let r = Report::new(&g, &p);
         assert_eq!(r.collisions, 1);
         assert_eq!(r.transitions.straight, 1);
         assert_eq!(r.cells, 1);
         let mut back = p.clone();
-        back.push_leg(LegKind::Transition { kind: TransitionKind::Adjacent }, &[Cell::new(1, 0), Cell::new(0, 0)]);
+        back.push_leg(
+            LegKind::Transition {
+                kind: TransitionKind::Adjacent,
+            },
+            &[Cell::new(1, 0), Cell::new(0, 0)],
+        );
         assert_eq!(Report::new(&g, &back).revisits, 1);
     }
 }

@@ -14,7 +14,11 @@ struct Point {
 
 impl Point {
     fn key(&self, at: Cell) -> (u64, u32, bool) {
-        (at.dist2(Cell::new(self.row, self.col)), self.segment, self.reverse)
+        (
+            at.dist2(Cell::new(self.row, self.col)),
+            self.segment,
+            self.reverse,
+        )
     }
 }
 
@@ -57,9 +61,19 @@ impl EndpointIndex {
         for s in segments {
             max_id = max_id.max(s.id);
             live_segments += 1;
-            points.push(Point { row: s.row, col: s.start, segment: s.id, reverse: false });
+            points.push(Point {
+                row: s.row,
+                col: s.start,
+                segment: s.id,
+                reverse: false,
+            });
             if s.end != s.start {
-                points.push(Point { row: s.row, col: s.end, segment: s.id, reverse: true });
+                points.push(Point {
+                    row: s.row,
+                    col: s.end,
+                    segment: s.id,
+                    reverse: true,
+                });
             }
         }
         let n = points.len();
@@ -70,7 +84,13 @@ impl EndpointIndex {
         for (i, p) in points.iter().enumerate() {
             slots[p.segment as usize][usize::from(p.reverse)] = i as u32;
         }
-        EndpointIndex { points, live, alive: vec![true; n], slots, live_segments }
+        EndpointIndex {
+            points,
+            live,
+            alive: vec![true; n],
+            slots,
+            live_segments,
+        }
     }
 
     /// Segments not yet removed.
@@ -80,7 +100,9 @@ impl EndpointIndex {
 
     /// Remove both end points of a segment (no effect if absent or already removed).
     pub fn remove_segment(&mut self, id: u32) {
-        let Some(&slots) = self.slots.get(id as usize) else { return };
+        let Some(&slots) = self.slots.get(id as usize) else {
+            return;
+        };
         let mut removed = false;
         for pos in slots {
             if pos != NONE && self.alive[pos as usize] {
@@ -117,11 +139,22 @@ impl EndpointIndex {
         self.search(0, self.points.len(), 0, at, &mut best);
         best.map(|(_, segment, reverse)| Visit {
             segment,
-            direction: if reverse { Direction::Reverse } else { Direction::Normal },
+            direction: if reverse {
+                Direction::Reverse
+            } else {
+                Direction::Normal
+            },
         })
     }
 
-    fn search(&self, lo: usize, hi: usize, depth: usize, at: Cell, best: &mut Option<(u64, u32, bool)>) {
+    fn search(
+        &self,
+        lo: usize,
+        hi: usize,
+        depth: usize,
+        at: Cell,
+        best: &mut Option<(u64, u32, bool)>,
+    ) {
         if lo >= hi {
             return;
         }
@@ -136,9 +169,17 @@ impl EndpointIndex {
                 *best = Some(key);
             }
         }
-        let (q, split) = if depth % 2 == 0 { (at.row, p.row) } else { (at.col, p.col) };
+        let (q, split) = if depth % 2 == 0 {
+            (at.row, p.row)
+        } else {
+            (at.col, p.col)
+        };
         // points left of mid have coordinate <= split, right of mid >= split
-        let (near, far) = if q < split { ((lo, mid), (mid + 1, hi)) } else { ((mid + 1, hi), (lo, mid)) };
+        let (near, far) = if q < split {
+            ((lo, mid), (mid + 1, hi))
+        } else {
+            ((mid + 1, hi), (lo, mid))
+        };
         self.search(near.0, near.1, depth + 1, at, best);
         let plane = q.abs_diff(split) as u64;
         if best.is_none_or(|b| plane * plane <= b.0) {

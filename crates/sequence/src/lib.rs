@@ -250,7 +250,11 @@ pub fn greedy(segments: &Segments, start: Cell, include: impl Fn(&Segment) -> bo
 
 /// The same greedy computed the obvious way, by scanning every unvisited segment at every
 /// step (`O(N^2)`). Kept as the reference the fast version is tested against.
-pub fn greedy_quadratic(segments: &Segments, start: Cell, include: impl Fn(&Segment) -> bool) -> Order {
+pub fn greedy_quadratic(
+    segments: &Segments,
+    start: Cell,
+    include: impl Fn(&Segment) -> bool,
+) -> Order {
     let mut left: Vec<&Segment> = segments.iter().filter(|s| include(s)).collect();
     let mut visits = Vec::with_capacity(left.len());
     let mut at = start;
@@ -267,7 +271,10 @@ pub fn greedy_quadratic(segments: &Segments, start: Cell, include: impl Fn(&Segm
         if let Some((_, id, direction, k)) = best {
             let s = left.swap_remove(k);
             at = exit(s, direction);
-            visits.push(Visit { segment: id, direction });
+            visits.push(Visit {
+                segment: id,
+                direction,
+            });
         }
     }
     Order { visits }
@@ -316,7 +323,13 @@ mod tests {
         }
         // the greedy order's Eq. 4 cost is the sum of its steps
         let order = greedy(&segs, Cell::new(2, 1), |_| true);
-        assert_eq!(order.visits[0], Visit { segment: 4, direction: Direction::Normal });
+        assert_eq!(
+            order.visits[0],
+            Visit {
+                segment: 4,
+                direction: Direction::Normal
+            }
+        );
         let total = m.total_cost(&order);
         assert!(total > 0.0);
     }

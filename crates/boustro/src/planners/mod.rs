@@ -1,0 +1,35 @@
+//! The planners, one file each, and the registry that names them.
+//!
+//! | name | what it does |
+//! |---|---|
+//! | `paper` | the paper's method: row segments, greedy nearest-entry order, direct or A* transitions |
+//! | `boustrophedon` | Table 4 baseline: segments in row order, alternating direction, straight transitions |
+//! | `zigzag` | Table 4 baseline: segments in row order, always left to right, straight transitions |
+//! | `tsp` | Table 4 baseline: row order improved by 2-opt on Euclidean costs, straight transitions |
+//! | `astar-assisted` | Table 4 baseline: row order, alternating direction, A* transitions |
+
+mod baselines;
+mod common;
+mod paper;
+
+use crate::Planner;
+
+pub use baselines::{AStarAssisted, Boustrophedon, Tsp, Zigzag};
+pub use paper::Paper;
+
+static PLANNERS: [&dyn Planner; 5] = [&Paper, &Boustrophedon, &Zigzag, &Tsp, &AStarAssisted];
+
+/// Every planner, in the order tables list them.
+pub fn planners() -> &'static [&'static dyn Planner] {
+    &PLANNERS
+}
+
+/// The planner with this command-line name.
+///
+/// ```
+/// assert_eq!(boustro::planner("paper").map(|p| p.name()), Some("paper"));
+/// assert!(boustro::planner("nope").is_none());
+/// ```
+pub fn planner(name: &str) -> Option<&'static dyn Planner> {
+    PLANNERS.iter().copied().find(|p| p.name() == name)
+}

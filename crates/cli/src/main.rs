@@ -1,0 +1,404 @@
+//! `boustro`: coverage path planning from the command line.
+
+use anyhow::{Context, Result, bail};
+use boustro::astar::{AStar, Heuristic};
+use boustro::grid::components::Components;
+use boustro::grid::io::{ReadOptions, read_map};
+use boustro::metrics::{Report, validate};
+use boustro::output::{SvgOptions, plan_json, plan_svg};
+use boustro::{Cell, Connectivity, Grid, PlanOptions, default_start};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+mod files;
+
+const EXAMPLES_PLAN: &str = "Examples:
+  boustro plan maps/h2.map
+  boustro plan maps/h3.map --start 0,0 --json h3.json --svg h3.svg
+  boustro plan maps/h1.map maps/h2.map maps/h3.map --planner paper
+  boustro plan maps/h2.map --connectivity 4 --return-home -v";
+
+const EXAMPLES_ROUTE: &str = "Examples:
+  boustro route maps/h3.map --from 0,0 --to 49,49
+  boustro route maps/h2.map --from 14,0 --to 0,14 --heuristic octile --json route.json";
+
+/// Coverage path planning for mobile robots on 2-D occupancy grids.
+///
+/// Cells are written ROW,COL with row 0 the first map line and column 0 its first
+/// character. Map files: Moving AI `.map`, or ASCII rows of '.' (free) and '#' (blocked).
+#[derive(Parser, Debug)]
+#[command(name = "boustro", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan a coverage path of every free cell reachable from the start.
+    #[command(after_help = EXAMPLES_PLAN)]
+    Plan(PlanArgs),
+    /// Shortest path between two cells (A*).
+    #[command(after_help = EXAMPLES_ROUTE)]
+    Route(RouteArgs),
+    /// Size, free and obstacle cells, segments and connected components of a map.
+    #[command(after_help = "Example:\n  boustro stats maps/h3.map")]
+    Stats {
+        /// Map file(s).
+        #[arg(required = true)]
+        maps: Vec<PathBuf>,
+    },
+    /// List the planners.
+    Planners,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Conn {
+    #[value(name = "8")]
+    Eight,
+    #[value(name = "4")]
+    Four,
+}
+
+impl From<Conn> for Connectivity {
+    fn from(c: Conn) -> Self {
+        match c {
+            Conn::Eight => Connectivity::Eight,
+            Conn::Four => Connectivity::Four,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum HeuristicArg {
+    Euclidean,
+    Octile,
+    Manhattan,
+}
+
+impl From<HeuristicArg> for Heuristic {
+    fn from(h: HeuristicArg) -> Self {
+        match h {
+            HeuristicArg::Euclidean => Heuristic::Euclidean,
+            HeuristicArg::Octile => Heuristic::Octile,
+            HeuristicArg::Manhattan => Heuristic::Manhattan,
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+struct PlanArgs {
+    /// Map file(s); with several, a summary table is printed.
+    #[arg(required = true)]
+    maps: Vec<PathBuf>,
+    /// Start cell ROW,COL (default: the free cell nearest the lower-left corner).
+    #[arg(long, value_parser = parse_cell)]
+    start: Option<Cell>,
+    /// Planner (see `boustro planners`).
+    #[arg(long, default_value = "paper")]
+    planner: String,
+    /// Neighbourhood: 8 (diagonals without corner cutting) or 4.
+    #[arg(long, value_enum, default_value = "8")]
+    connectivity: Conn,
+    /// A* heuristic for transitions.
+    #[arg(long, value_enum, default_value = "euclidean")]
+    heuristic: HeuristicArg,
+    /// Walk back to the start at the end.
+    #[arg(long)]
+    return_home: bool,
+    /// Write the plan as JSON (one map only).
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Draw the plan as SVG (one map only).
+    #[arg(long, value_name = "FILE")]
+    svg: Option<PathBuf>,
+    /// Largest map accepted, in cells.
+    #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
+    max_cells: u64,
+    /// Print the time spent in each stage to stderr.
+    #[arg(short, long)]
+    verbose: bool,
+}
+
+#[derive(clap::Args, Debug)]
+struct RouteArgs {
+    /// Map file.
+    map: PathBuf,
+    /// From ROW,COL.
+    #[arg(long, value_parser = parse_cell)]
+    from: Cell,
+    /// To ROW,COL.
+    #[arg(long, value_parser = parse_cell)]
+    to: Cell,
+    /// Neighbourhood: 8 (diagonals without corner cutting) or 4.
+    #[arg(long, value_enum, default_value = "8")]
+    connectivity: Conn,
+    /// Heuristic (Manhattan is not admissible with 8-connectivity).
+    #[arg(long, value_enum, default_value = "euclidean")]
+    heuristic: HeuristicArg,
+    /// Write the path as JSON.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
+
+fn parse_cell(text: &str) -> Result<Cell, String> {
+    Cell::parse(text).ok_or_else(|| {
+        format!("expected ROW,COL with whole numbers (for example 4,0), found {text:?}")
+    })
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("boustro: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Plan(args) => cmd_plan(args),
+        Command::Route(args) => cmd_route(args),
+        Command::Stats { maps } => cmd_stats(&maps),
+        Command::Planners => {
+            for p in boustro::planners() {
+                println!("{:<16} {}", p.name(), p.description());
+            }
+            Ok(())
+        }
+    }
+}
+
+fn load(path: &Path, max_cells: u64) -> Result<Grid> {
+    Ok(read_map(path, ReadOptions { max_cells })?)
+}
+
+fn cmd_plan(args: PlanArgs) -> Result<()> {
+    if args.maps.len() > 1 && (args.json.is_some() || args.svg.is_some()) {
+        bail!("--json and --svg take one map; give a single map or use them per map");
+    }
+    if boustro::planner(&args.planner).is_none() {
+        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
+        bail!(
+            "unknown planner {:?} (known: {})",
+            args.planner,
+            known.join(", ")
+        );
+    }
+    // check output directories before planning, so a long plan does not fail at the end
+    for out in [&args.json, &args.svg].into_iter().flatten() {
+        files::check_writable(out)?;
+    }
+    let opts = PlanOptions {
+        connectivity: args.connectivity.into(),
+        return_home: args.return_home,
+        heuristic: args.heuristic.into(),
+        ..PlanOptions::default()
+    };
+    let mut rows = Vec::new();
+    for map in &args.maps {
+        let t0 = Instant::now();
+        let grid = load(map, args.max_cells)?;
+        let read_time = t0.elapsed();
+        let start = match args.start {
+            Some(s) => s,
+            None => default_start(&grid)
+                .with_context(|| format!("{}: the map has no free cell", map.display()))?,
+        };
+        let plan = boustro::plan(&grid, start, &args.planner, &opts)
+            .with_context(|| map.display().to_string())?;
+        let report = Report::new(&grid, &plan.path);
+        let v = validate(&grid, &plan.path, plan.length());
+        let t1 = Instant::now();
+        if let Some(out) = &args.json {
+            files::write_atomic(out, plan_json(&grid, &plan).as_bytes())?;
+        }
+        if let Some(out) = &args.svg {
+            let title = format!("{} — {} planner", map.display(), plan.planner);
+            files::write_atomic(
+                out,
+                plan_svg(
+                    &grid,
+                    &plan,
+                    &SvgOptions {
+                        title: Some(title),
+                        ..SvgOptions::default()
+                    },
+                )
+                .as_bytes(),
+            )?;
+        }
+        let write_time = t1.elapsed();
+        if args.verbose {
+            let t = plan.timings;
+            eprintln!(
+                "{}: read {:.3} ms, decompose {:.3} ms, sequence {:.3} ms, transitions {:.3} ms, write {:.3} ms",
+                map.display(),
+                read_time.as_secs_f64() * 1e3,
+                t.decompose.as_secs_f64() * 1e3,
+                t.sequence.as_secs_f64() * 1e3,
+                t.transitions.as_secs_f64() * 1e3,
+                write_time.as_secs_f64() * 1e3
+            );
+        }
+        if args.maps.len() == 1 {
+            print_summary(map, &grid, &plan, &report, &v.summary());
+        }
+        if !v.is_valid() {
+            eprintln!("boustro: warning: {}: {}", map.display(), v.summary());
+        }
+        rows.push((
+            map.clone(),
+            grid.rows(),
+            grid.cols(),
+            plan.planner.clone(),
+            report,
+            v.is_valid(),
+        ));
+    }
+    if args.maps.len() > 1 {
+        let mut out = std::io::stdout().lock();
+        let _ = writeln!(
+            out,
+            "| map | size | planner | cells | total path | A* | coverage density % | A* rate % | avg cell length | path efficiency | coverage % | length / LB | turns | valid |"
+        );
+        let _ = writeln!(
+            out,
+            "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+        );
+        for (map, r, c, planner, m, ok) in rows {
+            let _ = writeln!(
+                out,
+                "| {} | {r}x{c} | {planner} | {} | {:.2} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {} | {} |",
+                map.display(),
+                m.cells,
+                m.total_path,
+                m.astar_transitions,
+                m.coverage_density_pct,
+                m.astar_transition_rate_pct,
+                m.average_cell_length,
+                m.path_efficiency,
+                m.coverage_pct,
+                m.length_over_lower_bound,
+                m.turns,
+                if ok { "yes" } else { "NO" }
+            );
+        }
+    }
+    Ok(())
+}
+
+fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verdict: &str) {
+    println!(
+        "map         {} ({} x {}, {} free, {} obstacle)",
+        map.display(),
+        grid.rows(),
+        grid.cols(),
+        grid.free_count(),
+        grid.obstacle_count()
+    );
+    println!(
+        "planner     {} ({}-connected), start {}",
+        plan.planner, plan.path.connectivity, plan.path.start
+    );
+    println!(
+        "segments    {} ({} swept, {} unreachable)",
+        plan.segments.len(),
+        m.cells,
+        plan.unreachable_segments.len()
+    );
+    println!(
+        "length      {:.3} over {} steps; lower bound {} (length / lower bound {:.3})",
+        m.total_path, m.steps, m.lower_bound, m.length_over_lower_bound
+    );
+    let t = m.transitions;
+    println!(
+        "transitions {} adjacent, {} direct, {} A*{}",
+        t.adjacent,
+        t.direct,
+        t.astar,
+        if t.straight > 0 {
+            format!(", {} straight", t.straight)
+        } else {
+            String::new()
+        }
+    );
+    println!(
+        "coverage    {:.2} % of {} reachable free cells; {} revisits, {} turns",
+        m.coverage_pct, m.reachable_cells, m.revisits, m.turns
+    );
+    if !plan.unreachable.is_empty() {
+        println!(
+            "unreachable {} free cells cannot be reached from the start",
+            plan.unreachable.len()
+        );
+    }
+    println!(
+        "paper       coverage density {:.2} %, A* rate {:.2} %, avg cell length {:.2}, path efficiency {:.3}",
+        m.coverage_density_pct,
+        m.astar_transition_rate_pct,
+        m.average_cell_length,
+        m.path_efficiency
+    );
+    println!("validator   {verdict}");
+}
+
+fn cmd_route(args: RouteArgs) -> Result<()> {
+    if let Some(out) = &args.json {
+        files::check_writable(out)?;
+    }
+    let grid = load(&args.map, Grid::DEFAULT_CELL_LIMIT)?;
+    let mut search =
+        AStar::new(&grid, args.connectivity.into()).with_heuristic(args.heuristic.into());
+    let route = search
+        .route(args.from, args.to)
+        .with_context(|| args.map.display().to_string())?;
+    let Some(route) = route else {
+        bail!(
+            "{}: no path from {} to {} (they are in different connected components)",
+            args.map.display(),
+            args.from,
+            args.to
+        );
+    };
+    println!("length {}", route.length.to_f64());
+    println!("cells {}", route.cells.len());
+    if let Some(out) = &args.json {
+        let doc = serde_json::json!({
+            "from": args.from,
+            "to": args.to,
+            "connectivity": Connectivity::from(args.connectivity).degree(),
+            "length": route.length.to_f64(),
+            "path": route.cells,
+        });
+        files::write_atomic(out, (serde_json::to_string_pretty(&doc)? + "\n").as_bytes())?;
+    }
+    Ok(())
+}
+
+fn cmd_stats(maps: &[PathBuf]) -> Result<()> {
+    for map in maps {
+        let grid = load(map, Grid::DEFAULT_CELL_LIMIT)?;
+        let segments = boustro::decompose::decompose(&grid);
+        let comps = Components::new(&grid);
+        let largest = comps.sizes().iter().max().copied().unwrap_or(0);
+        println!("map        {}", map.display());
+        println!(
+            "size       {} x {} ({} cells)",
+            grid.rows(),
+            grid.cols(),
+            grid.len()
+        );
+        println!("free       {}", grid.free_count());
+        println!("obstacle   {}", grid.obstacle_count());
+        println!("segments   {}", segments.len());
+        println!("components {} (largest {} cells)", comps.count(), largest);
+    }
+    Ok(())
+}
