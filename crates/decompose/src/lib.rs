@@ -83,9 +83,11 @@ pub struct Segments {
 
 /// Decompose a grid into row segments (Eq. 2 and its five steps).
 ///
-/// 1. scan each row from left to right; 2. a free cell after a blocked one (or the row's
-/// start) opens a segment; 3. follow the run of free cells; 4. record the range;
-/// 5. repeat for every row.
+/// 1. Scan each row from left to right.
+/// 2. A free cell after a blocked one (or at the row's start) opens a segment.
+/// 3. Follow the run of free cells.
+/// 4. Record the range as a segment.
+/// 5. Repeat for every row.
 pub fn decompose(grid: &Grid) -> Segments {
     let mut segments = Vec::new();
     let mut row_start = Vec::with_capacity(grid.rows() as usize + 1);

@@ -49,7 +49,7 @@ fn run(
     let prep = Prepared::new(grid, start)?;
     let t = Instant::now();
     let order = order_of(&prep);
-    prep.finish(grid, start, name, order, t.elapsed(), policy, opts)
+    prep.finish(grid, name, order, t.elapsed(), policy, opts)
 }
 
 /// Boustrophedon: row order, alternating direction, straight transitions.

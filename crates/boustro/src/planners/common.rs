@@ -10,6 +10,7 @@ use std::time::Instant;
 
 /// The map prepared for ordering: segments and which of them the start reaches.
 pub(crate) struct Prepared {
+    pub start: Cell,
     pub segments: Segments,
     pub reachable: Vec<bool>,
     pub decompose_time: std::time::Duration,
@@ -22,6 +23,7 @@ impl Prepared {
         let reachable = reachable(grid, start);
         let segments = decompose(grid);
         Ok(Prepared {
+            start,
             segments,
             reachable,
             decompose_time: started.elapsed(),
@@ -37,13 +39,13 @@ impl Prepared {
     pub fn finish(
         self,
         grid: &Grid,
-        start: Cell,
         name: &str,
         order: Order,
         sequence_time: std::time::Duration,
         policy: TransitionPolicy,
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
+        let start = self.start;
         let t = Instant::now();
         let path = build_walk(
             grid,

@@ -9,15 +9,15 @@ use std::time::Instant;
 
 /// The paper's method.
 ///
-/// 1. The grid is the binary map `M` (Step 1).
-/// 2. Rows are decomposed into segments (Step 2, Eq. 2).
-/// 3-4. The greedy on the Euclidean cost matrix picks order and directions (Steps 3-4,
-///    Eq. 3-6): nearest entry to the start first, then repeatedly the nearest entry to the
-///    current exit; ties to the lowest id, then normal.
-/// 5. Transitions: one step if adjacent, the straight line if free ("direct"), else A*
-///    with the Euclidean heuristic (Step 5, Eq. 7-8).
-/// 6. Each segment is swept from its entry to its exit (Step 6).
-/// 7. Optionally back to the start (Step 7).
+/// - Step 1: the grid is the binary map `M` (Eq. 1).
+/// - Step 2: rows are decomposed into segments (Eq. 2).
+/// - Steps 3-4: the greedy on the Euclidean cost matrix picks order and directions
+///   (Eq. 3-6): nearest entry to the start first, then repeatedly the nearest entry to
+///   the current exit; ties to the lowest id, then normal.
+/// - Step 5: transitions are one step if adjacent, the straight line if free ("direct"),
+///   else A* with the Euclidean heuristic (Eq. 7-8).
+/// - Step 6: each segment is swept from its entry to its exit.
+/// - Step 7: optionally back to the start.
 ///
 /// Only segments reachable from the start are ordered; the others are listed in
 /// [`Plan::unreachable_segments`].
@@ -40,7 +40,6 @@ impl Planner for Paper {
         let sequence_time = t.elapsed();
         prep.finish(
             grid,
-            start,
             self.name(),
             order,
             sequence_time,

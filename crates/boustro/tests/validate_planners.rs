@@ -1,0 +1,210 @@
+//! The independent validator over every planner and map: the bundled paper maps, the
+//! shared benchmark maps (skipped when absent) and random grids.
+
+use boustro::grid::io::{ReadOptions, read_map};
+use boustro::metrics::{Report, validate};
+use boustro::{Cell, Connectivity, Grid, PlanOptions, TransitionKind, default_start, planners};
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn shared_maps() -> Option<PathBuf> {
+    let dir = std::env::var_os("BOUSTRO_SHARED_MAPS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("../shared/maps"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!(
+            "SKIPPED: shared maps not found at {} (set BOUSTRO_SHARED_MAPS)",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// Plan with every planner and check the walk. Safe planners must be valid; planners
+/// with straight transitions must cover everything, report their length truthfully, and
+/// their only violations must be inside straight transitions, one collision each.
+fn check_all(name: &str, grid: &Grid, start: Cell, conn: Connectivity) {
+    let opts = PlanOptions {
+        connectivity: conn,
+        ..PlanOptions::default()
+    };
+    for p in planners() {
+        let plan = p
+            .plan(grid, start, &opts)
+            .unwrap_or_else(|e| panic!("{name} {}: {e}", p.name()));
+        let v = validate(grid, &plan.path, plan.length());
+        let r = Report::new(grid, &plan.path);
+        assert_eq!(v.missed_count, 0, "{name} {}: {}", p.name(), v.summary());
+        assert!(
+            v.length_matches() && !v.wrong_start,
+            "{name} {}: {}",
+            p.name(),
+            v.summary()
+        );
+        assert_eq!(r.covered_cells, r.reachable_cells);
+        assert_eq!(r.cells, plan.order.visits.len());
+        let straight = plan
+            .transitions()
+            .iter()
+            .filter(|t| t.kind == TransitionKind::Straight)
+            .count();
+        if straight == 0 {
+            assert!(v.is_valid(), "{name} {}: {}", p.name(), v.summary());
+            assert_eq!(r.collisions, 0);
+        } else {
+            assert!(
+                v.jumps.is_empty() && r.collisions <= straight,
+                "{name} {}: {}",
+                p.name(),
+                v.summary()
+            );
+            // every bad step lies inside a straight transition
+            let bad: Vec<usize> = v
+                .obstacle_entries
+                .iter()
+                .chain(&v.corner_cuts)
+                .map(|s| s.index)
+                .collect();
+            for i in bad {
+                let leg = plan
+                    .path
+                    .legs
+                    .iter()
+                    .find(|l| l.first <= i && i < l.last)
+                    .unwrap();
+                assert_eq!(
+                    leg.kind,
+                    boustro::LegKind::Transition {
+                        kind: TransitionKind::Straight
+                    }
+                );
+            }
+        }
+        // deterministic
+        let again = p.plan(grid, start, &opts).unwrap();
+        assert_eq!(
+            again.path,
+            plan.path,
+            "{name} {} is not deterministic",
+            p.name()
+        );
+    }
+}
+
+#[test]
+fn paper_maps_every_planner() {
+    for m in ["h1", "h2", "h3"] {
+        let grid = read_map(
+            &repo().join(format!("maps/{m}.map")),
+            ReadOptions::default(),
+        )
+        .unwrap();
+        let start = default_start(&grid).unwrap();
+        check_all(m, &grid, start, Connectivity::Eight);
+        check_all(m, &grid, start, Connectivity::Four);
+        check_all(m, &grid, Cell::new(0, 0), Connectivity::Eight);
+    }
+}
+
+#[test]
+fn shared_maps_every_planner() {
+    let Some(dir) = shared_maps() else { return };
+    for m in [
+        "mapf/empty-32-32.map",
+        "mapf/random-32-32-10.map",
+        "mapf/maze-32-32-2.map",
+        "mapf/room-32-32-4.map",
+        "movingai/den201d.map",
+        "movingai/den312d.map",
+        "movingai/arena.map",
+    ] {
+        let grid = read_map(&dir.join(m), ReadOptions::default()).unwrap();
+        let start = default_start(&grid).unwrap();
+        check_all(m, &grid, start, Connectivity::Eight);
+    }
+}
+
+#[test]
+fn paper_planner_lists_unreachable_cells() {
+    let grid = read_map(
+        Path::new(&repo().join("maps/h3.map")),
+        ReadOptions::default(),
+    )
+    .unwrap();
+    let plan = boustro::plan(&grid, Cell::new(0, 0), "paper", &PlanOptions::default()).unwrap();
+    let r = Report::new(&grid, &plan.path);
+    assert_eq!(
+        plan.unreachable.len(),
+        grid.free_count() - r.reachable_cells
+    );
+    assert!(!plan.unreachable.is_empty(), "h3 has isolated pockets");
+    for c in &plan.unreachable {
+        assert!(!plan.path.cells.contains(c));
+    }
+    // return home ends at the start
+    let home = boustro::plan(
+        &grid,
+        Cell::new(0, 0),
+        "paper",
+        &PlanOptions {
+            return_home: true,
+            ..PlanOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(home.path.end(), Cell::new(0, 0));
+    assert!(validate(&grid, &home.path, home.length()).is_valid());
+}
+
+#[test]
+fn errors_for_bad_starts() {
+    let grid = Grid::from_ascii("..#\n...").unwrap();
+    let opts = PlanOptions::default();
+    assert!(matches!(
+        boustro::plan(&grid, Cell::new(0, 2), "paper", &opts),
+        Err(boustro::PlanError::StartBlocked { .. })
+    ));
+    assert!(matches!(
+        boustro::plan(&grid, Cell::new(9, 0), "paper", &opts),
+        Err(boustro::PlanError::StartOutside { .. })
+    ));
+    assert!(matches!(
+        boustro::plan(&grid, Cell::new(0, 0), "nope", &opts),
+        Err(boustro::PlanError::UnknownPlanner { .. })
+    ));
+    let empty = Grid::from_ascii("##\n##").unwrap();
+    assert_eq!(
+        boustro::plan(&empty, Cell::new(0, 0), "paper", &opts).unwrap_err(),
+        boustro::PlanError::NoFreeCell
+    );
+}
+
+fn random_grid(rows: u32, cols: u32, seed: u64, pct: u64) -> Grid {
+    let mut g = Grid::new(rows, cols);
+    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    for i in 0..g.len() {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        g.set_free(g.cell(i), x % 100 >= pct);
+    }
+    g
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn random_grids_every_planner(rows in 1u32..40, cols in 1u32..40, seed in any::<u64>(), pct in 0u64..60, pick in any::<u32>(), four in any::<bool>()) {
+        let g = random_grid(rows, cols, seed, pct);
+        let free: Vec<Cell> = g.free_cells().collect();
+        prop_assume!(!free.is_empty());
+        let start = free[pick as usize % free.len()];
+        check_all("random", &g, start, if four { Connectivity::Four } else { Connectivity::Eight });
+    }
+}

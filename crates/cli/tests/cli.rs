@@ -1,0 +1,247 @@
+//! The `boustro` binary end to end: outputs, JSON schema, and errors (exit code 2, one
+//! clear line on stderr, no panic).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn boustro(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_boustro"))
+        .args(args)
+        .current_dir(repo())
+        .output()
+        .expect("run boustro")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("boustro-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn assert_error(o: &Output, needle: &str) {
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "stdout: {}\nstderr: {}",
+        stdout(o),
+        stderr(o)
+    );
+    let err = stderr(o);
+    assert!(err.contains(needle), "stderr lacks {needle:?}: {err}");
+    assert!(
+        !err.contains("panicked") && !err.contains("RUST_BACKTRACE"),
+        "{err}"
+    );
+}
+
+#[test]
+fn plan_prints_a_summary() {
+    let o = boustro(&["plan", "maps/h2.map"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("planner     paper (8-connected), start 14,0"),
+        "{out}"
+    );
+    assert!(out.contains("segments    27"), "{out}");
+    assert!(out.contains("validator   valid: 189 of 189"), "{out}");
+}
+
+#[test]
+fn plan_several_maps_prints_a_table() {
+    let o = boustro(&["plan", "maps/h1.map", "maps/h2.map", "maps/h3.map"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert_eq!(
+        out.lines().filter(|l| l.starts_with("| maps/h")).count(),
+        3,
+        "{out}"
+    );
+    assert!(!out.contains("| NO |"), "{out}");
+}
+
+#[test]
+fn plan_json_follows_the_schema() {
+    let dir = tempdir("json");
+    let json = dir.join("h3.json");
+    let svg = dir.join("h3.svg");
+    let o = boustro(&[
+        "plan",
+        "maps/h3.map",
+        "--start",
+        "0,0",
+        "--json",
+        json.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "rows",
+        "cols",
+        "start",
+        "planner",
+        "connectivity",
+        "path",
+        "length",
+        "segments",
+        "order",
+        "transitions",
+        "unreachable",
+        "metrics",
+    ] {
+        assert!(doc.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(doc["start"], serde_json::json!([0, 0]));
+    assert_eq!(doc["connectivity"], 8);
+    assert_eq!(doc["unreachable"]["count"], 14);
+    assert_eq!(doc["segments"].as_array().unwrap().len(), 77);
+    let path = doc["path"].as_array().unwrap();
+    let mut len = 0.0;
+    for w in path.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let dr = (a[0].as_i64().unwrap() - b[0].as_i64().unwrap()).abs();
+        let dc = (a[1].as_i64().unwrap() - b[1].as_i64().unwrap()).abs();
+        assert!(dr <= 1 && dc <= 1 && dr + dc > 0, "{a} -> {b}");
+        len += ((dr * dr + dc * dc) as f64).sqrt();
+    }
+    assert!((len - doc["length"].as_f64().unwrap()).abs() < 1e-9);
+    assert!(doc["metrics"]["turns"].as_u64().unwrap() > 0);
+    let svg = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("#d62728"),
+        "A* transitions are drawn red"
+    );
+    // same input, same output, bit for bit
+    let json2 = dir.join("again.json");
+    let o = boustro(&[
+        "plan",
+        "maps/h3.map",
+        "--start",
+        "0,0",
+        "--json",
+        json2.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    assert_eq!(
+        std::fs::read(&json).unwrap(),
+        std::fs::read(&json2).unwrap()
+    );
+}
+
+#[test]
+fn route_prints_length_and_cells() {
+    let o = boustro(&["route", "maps/h1.map", "--from", "4,0", "--to", "0,4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let len: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("length "))
+        .unwrap()
+        .parse()
+        .unwrap();
+    // (1,2) blocks the pure diagonal: three diagonal and two straight steps
+    assert!((len - (2.0 + 3.0 * 2f64.sqrt())).abs() < 1e-9, "{out}");
+    assert!(out.lines().any(|l| l == "cells 6"), "{out}");
+}
+
+#[test]
+fn stats_counts_cells_segments_components() {
+    let o = boustro(&["stats", "maps/h3.map"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("free       2227") && out.contains("obstacle   273"),
+        "{out}"
+    );
+    assert!(out.contains("segments   77"), "{out}");
+    assert!(out.contains("components 4"), "{out}");
+}
+
+#[test]
+fn errors_exit_2_with_one_clear_line() {
+    assert_error(&boustro(&["plan", "maps/missing.map"]), "maps/missing.map");
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--start", "9,9"]),
+        "outside the 5 x 5 map",
+    );
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--start", "1,1"]),
+        "is an obstacle",
+    );
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--start", "a,b"]),
+        "expected ROW,COL",
+    );
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--planner", "nope"]),
+        "unknown planner",
+    );
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--json", "/nonexistent-dir/x.json"]),
+        "does not exist",
+    );
+    assert_error(
+        &boustro(&["route", "maps/h1.map", "--from", "4,0", "--to", "7,7"]),
+        "outside",
+    );
+    let dir = tempdir("bad");
+    let bad = dir.join("bad.map");
+    std::fs::write(&bad, "type octile\nheight 2\nwidth 3\nmap\n...\n.x.\n").unwrap();
+    assert_error(
+        &boustro(&["plan", bad.to_str().unwrap()]),
+        "bad.map:6:2: unexpected character 'x'",
+    );
+    let split = dir.join("split.map");
+    std::fs::write(&split, "type octile\nheight 1\nwidth 3\nmap\n.@.\n").unwrap();
+    assert_error(
+        &boustro(&[
+            "route",
+            split.to_str().unwrap(),
+            "--from",
+            "0,0",
+            "--to",
+            "0,2",
+        ]),
+        "no path",
+    );
+}
+
+#[test]
+fn failed_run_keeps_an_earlier_output_file() {
+    let dir = tempdir("keep");
+    let json = dir.join("plan.json");
+    std::fs::write(&json, "precious").unwrap();
+    let o = boustro(&[
+        "plan",
+        "maps/h1.map",
+        "--start",
+        "1,1",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&json).unwrap(), "precious");
+    assert!(Path::new(&json).exists());
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
