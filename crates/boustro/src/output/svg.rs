@@ -167,7 +167,8 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
             let y = (seg.row as f64 + 0.5) * px + size * 0.35;
             let _ = writeln!(
                 s,
-                r##"<text x="{x:.2}" y="{y:.2}" font-size="{size:.1}" text-anchor="middle" fill="#222">{}</text>"##,
+                r##"<text x="{x:.2}" y="{y:.2}" font-size="{size:.1}" text-anchor="middle" fill="#222" stroke="white" stroke-width="{:.1}" paint-order="stroke">{}</text>"##,
+                size * 0.25,
                 seg.id
             );
         }
