@@ -33,6 +33,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod generate;
 pub mod output;
 mod plan;
 pub mod planners;

@@ -7,17 +7,20 @@
 //! | `zigzag` | Table 4 baseline: segments in row order, always left to right, straight transitions |
 //! | `tsp` | Table 4 baseline: row order improved by 2-opt on Euclidean costs, straight transitions |
 //! | `astar-assisted` | Table 4 baseline: row order, alternating direction, A* transitions |
+//! | `best` | shortest legal walk of several candidates (exact tree walk, greedy cover walks with reordered runs, the paper's plan), honouring `turn_weight` |
 
 mod baselines;
+mod best;
 mod common;
 mod paper;
 
 use crate::Planner;
 
 pub use baselines::{AStarAssisted, Boustrophedon, Tsp, Zigzag};
+pub use best::Best;
 pub use paper::Paper;
 
-static PLANNERS: [&dyn Planner; 5] = [&Paper, &Boustrophedon, &Zigzag, &Tsp, &AStarAssisted];
+static PLANNERS: [&dyn Planner; 6] = [&Paper, &Boustrophedon, &Zigzag, &Tsp, &AStarAssisted, &Best];
 
 /// Every planner, in the order tables list them.
 pub fn planners() -> &'static [&'static dyn Planner] {

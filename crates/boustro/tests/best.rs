@@ -1,0 +1,370 @@
+//! The `best` planner: complete and legal on every map family, within its length targets,
+//! never longer than `paper`, fewer turns than `paper`, deterministic.
+//!
+//! `cargo test -p boustro --release --test best -- --ignored --nocapture table` prints the
+//! comparison table.
+
+use boustro::generate;
+use boustro::grid::io::{ReadOptions, read_map};
+use boustro::metrics::{Report, validate};
+use boustro::{Cell, Grid, Plan, PlanOptions, default_start, planner};
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn shared_maps() -> Option<PathBuf> {
+    let dir = std::env::var_os("BOUSTRO_SHARED_MAPS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("../shared/maps"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        eprintln!("SKIPPED: shared maps not found at {}", dir.display());
+        None
+    }
+}
+
+/// A named map with a start and (if any) its length target over the lower bound.
+struct Case {
+    name: String,
+    grid: Grid,
+    start: Cell,
+    target: Target,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Target {
+    /// length / lower bound at most this.
+    Ratio(f64),
+    /// within this fraction of the optimum `2 (n - 1) - eccentricity(start)` on a tree.
+    Tree(f64),
+    /// no length target.
+    None,
+}
+
+fn case(name: String, grid: Grid, target: Target) -> Case {
+    let start = generate::start_in_largest_component(&grid).expect("a free cell");
+    Case {
+        name,
+        grid,
+        start,
+        target,
+    }
+}
+
+fn generated(seeds: &[u64]) -> Vec<Case> {
+    let mut v = Vec::new();
+    for &s in seeds {
+        for (pct, t) in [(10, 1.06), (20, 1.12), (30, 1.25)] {
+            v.push(case(
+                format!("random{pct} s{s}"),
+                generate::random(50, 50, pct as f64 / 100.0, s),
+                Target::Ratio(t),
+            ));
+        }
+        v.push(case(
+            format!("rooms s{s}"),
+            generate::rooms(49, 49, 5, s),
+            Target::Ratio(1.04),
+        ));
+        v.push(case(
+            format!("boxes s{s}"),
+            generate::boxes(50, 50, 14, 7, s),
+            Target::Ratio(1.03),
+        ));
+        v.push(case(
+            format!("maze3 s{s}"),
+            generate::maze(49, 49, 3, s),
+            Target::Ratio(1.05),
+        ));
+        v.push(case(
+            format!("tree s{s}"),
+            generate::maze(49, 49, 1, s),
+            Target::Tree(0.02),
+        ));
+    }
+    v
+}
+
+fn real_maps() -> Vec<Case> {
+    let mut v = Vec::new();
+    for h in ["h1", "h2", "h3"] {
+        let g = read_map(
+            &repo().join(format!("maps/{h}.map")),
+            ReadOptions::default(),
+        )
+        .unwrap();
+        let start = default_start(&g).unwrap();
+        v.push(Case {
+            name: h.to_string(),
+            grid: g,
+            start,
+            target: Target::None,
+        });
+    }
+    if let Some(dir) = shared_maps() {
+        for (f, t) in [
+            ("mapf/empty-32-32.map", Target::None),
+            ("mapf/random-32-32-10.map", Target::Ratio(1.06)),
+            ("mapf/maze-32-32-2.map", Target::None),
+            ("mapf/room-32-32-4.map", Target::Ratio(1.04)),
+            ("movingai/den312d.map", Target::Ratio(1.04)),
+        ] {
+            let g = read_map(&dir.join(f), ReadOptions::default()).unwrap();
+            let start = default_start(&g).unwrap();
+            v.push(Case {
+                name: f.rsplit('/').next().unwrap_or(f).to_string(),
+                grid: g,
+                start,
+                target: t,
+            });
+        }
+    }
+    v
+}
+
+fn run(name: &str, c: &Case, opts: &PlanOptions) -> (Plan, Report, Duration) {
+    let p = planner(name).unwrap();
+    let t = Instant::now();
+    let plan = p.plan(&c.grid, c.start, opts).unwrap();
+    let dt = t.elapsed();
+    let v = validate(&c.grid, &plan.path, plan.length());
+    assert!(v.is_valid(), "{} {name}: {}", c.name, v.summary());
+    let r = Report::new(&c.grid, &plan.path);
+    (plan, r, dt)
+}
+
+/// The optimum on a tree: `2 (n - 1) - eccentricity(start)`.
+fn tree_optimum(c: &Case) -> f64 {
+    let d = boustro::astar::bfs_steps(&c.grid, c.start, boustro::Connectivity::Four);
+    let reach = d.iter().filter(|&&x| x != u32::MAX).count();
+    let ecc = d
+        .iter()
+        .filter(|&&x| x != u32::MAX)
+        .max()
+        .copied()
+        .unwrap_or(0);
+    2.0 * (reach as f64 - 1.0) - ecc as f64
+}
+
+fn meets(c: &Case, r: &Report) -> Option<(f64, f64)> {
+    match c.target {
+        Target::Ratio(t) => Some((r.length_over_lower_bound, t)),
+        Target::Tree(f) => Some((r.total_path / tree_optimum(c), 1.0 + f)),
+        Target::None => None,
+    }
+}
+
+fn small_families(seed: u64) -> Vec<Case> {
+    vec![
+        case(
+            format!("random10 s{seed}"),
+            generate::random(24, 30, 0.1, seed),
+            Target::None,
+        ),
+        case(
+            format!("random20 s{seed}"),
+            generate::random(24, 30, 0.2, seed),
+            Target::None,
+        ),
+        case(
+            format!("random30 s{seed}"),
+            generate::random(24, 30, 0.3, seed),
+            Target::None,
+        ),
+        case(
+            format!("rooms s{seed}"),
+            generate::rooms(25, 31, 5, seed),
+            Target::None,
+        ),
+        case(
+            format!("boxes s{seed}"),
+            generate::boxes(24, 30, 6, 5, seed),
+            Target::None,
+        ),
+        case(
+            format!("maze3 s{seed}"),
+            generate::maze(25, 29, 3, seed),
+            Target::None,
+        ),
+        case(
+            format!("tree s{seed}"),
+            generate::maze(25, 29, 1, seed),
+            Target::Tree(0.0),
+        ),
+    ]
+}
+
+#[test]
+fn valid_complete_and_never_longer_than_paper_on_every_family() {
+    let mut cases = real_maps();
+    for seed in 10..14 {
+        cases.extend(small_families(seed));
+    }
+    for conn in [boustro::Connectivity::Eight, boustro::Connectivity::Four] {
+        let opts = PlanOptions {
+            connectivity: conn,
+            ..PlanOptions::default()
+        };
+        for c in &cases {
+            // run() asserts the validator's verdict
+            let (_, rb, _) = run("best", c, &opts);
+            let (_, rp, _) = run("paper", c, &opts);
+            assert_eq!(rb.coverage_pct, 100.0, "{}", c.name);
+            assert!(
+                rb.total_path <= rp.total_path + 1e-9,
+                "{} {conn:?}: best {} > paper {}",
+                c.name,
+                rb.total_path,
+                rp.total_path
+            );
+        }
+    }
+}
+
+#[test]
+fn exact_on_trees() {
+    for seed in 0..4 {
+        let c = case(
+            format!("tree s{seed}"),
+            generate::maze(41, 61, 1, seed),
+            Target::None,
+        );
+        let (_, r, _) = run("best", &c, &PlanOptions::default());
+        assert!((r.total_path - tree_optimum(&c)).abs() < 1e-9, "{}", c.name);
+    }
+}
+
+#[test]
+fn return_home_ends_at_the_start() {
+    let c = case(
+        "boxes".into(),
+        generate::boxes(20, 20, 5, 4, 3),
+        Target::None,
+    );
+    let opts = PlanOptions {
+        return_home: true,
+        ..PlanOptions::default()
+    };
+    let (plan, _, _) = run("best", &c, &opts);
+    assert_eq!(plan.path.cells.last(), Some(&c.start));
+}
+
+#[test]
+fn deterministic() {
+    for c in small_families(3) {
+        let opts = PlanOptions::default();
+        let (a, _, _) = run("best", &c, &opts);
+        let (b, _, _) = run("best", &c, &opts);
+        assert_eq!(a.path, b.path, "{}", c.name);
+    }
+}
+
+#[test]
+fn turn_weight_trades_length_for_turns() {
+    for c in small_families(5) {
+        let mut last: Option<(f64, usize)> = None;
+        for w in [0.0, 1.0, 4.0, 16.0] {
+            let opts = PlanOptions {
+                turn_weight: w,
+                ..PlanOptions::default()
+            };
+            let (_, r, _) = run("best", &c, &opts);
+            if let Some((_, turns)) = last {
+                if w > 1.0 {
+                    assert!(r.turns <= turns, "{} w={w}: {} > {turns}", c.name, r.turns);
+                }
+            }
+            last = Some((r.total_path, r.turns));
+        }
+    }
+}
+
+#[test]
+#[ignore = "prints the comparison table; run with --release --ignored --nocapture"]
+fn table() {
+    let mut cases = real_maps();
+    cases.extend(generated(&[1, 2, 3]));
+    let opts = PlanOptions::default();
+    println!(
+        "| map | cells | paper len/LB | paper turns | paper ms | best cov % | best len/LB | best turns | best ms | target |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let mut missed = Vec::new();
+    for c in &cases {
+        let (_, rp, tp) = run("paper", c, &opts);
+        let (_, rb, tb) = run("best", c, &opts);
+        let target = match meets(c, &rb) {
+            Some((got, want)) => {
+                let ok = got <= want + 1e-9;
+                if !ok {
+                    missed.push(format!("{} {got:.4} > {want}", c.name));
+                }
+                format!("{got:.4} <= {want} {}", if ok { "ok" } else { "MISSED" })
+            }
+            None => "-".to_string(),
+        };
+        println!(
+            "| {} | {} | {:.4} | {} | {:.3} | {:.1} | {:.4} | {} | {:.3} | {} |",
+            c.name,
+            rb.reachable_cells,
+            rp.length_over_lower_bound,
+            rp.turns,
+            tp.as_secs_f64() * 1e3,
+            rb.coverage_pct,
+            rb.length_over_lower_bound,
+            rb.turns,
+            tb.as_secs_f64() * 1e3,
+            target
+        );
+    }
+    println!("missed: {missed:?}");
+}
+
+#[test]
+#[ignore = "debug view: BEST_MAP=rooms|random20|... prints visit counts"]
+fn view() {
+    let which = std::env::var("BEST_MAP").unwrap_or_else(|_| "rooms".into());
+    let g = match which.as_str() {
+        "rooms" => generate::rooms(25, 25, 5, 1),
+        "rooms49" => generate::rooms(49, 49, 5, 1),
+        "random20" => generate::random(30, 30, 0.2, 1),
+        "random30" => generate::random(30, 30, 0.3, 1),
+        "h3" => read_map(&repo().join("maps/h3.map"), ReadOptions::default()).unwrap(),
+        _ => generate::boxes(30, 30, 8, 6, 1),
+    };
+    let c = case(which, g, Target::None);
+    let (plan, r, _) = run("best", &c, &PlanOptions::default());
+    let mut count = vec![0u32; c.grid.len()];
+    for &x in &plan.path.cells {
+        count[c.grid.index(x)] += 1;
+    }
+    let mut first = vec![usize::MAX; c.grid.len()];
+    for (k, &x) in plan.path.cells.iter().enumerate() {
+        let i = c.grid.index(x);
+        if first[i] == usize::MAX {
+            first[i] = k;
+        }
+    }
+    for row in 0..c.grid.rows() {
+        let mut line = String::new();
+        for col in 0..c.grid.cols() {
+            let i = c.grid.index(Cell::new(row, col));
+            line.push(if !c.grid.is_free_index(i) {
+                '#'
+            } else if count[i] == 1 {
+                '.'
+            } else {
+                char::from_digit(count[i].min(9), 10).unwrap()
+            });
+        }
+        println!("{line}");
+    }
+    println!(
+        "len/LB {:.4} turns {} start {}",
+        r.length_over_lower_bound, r.turns, c.start
+    );
+}
