@@ -1,0 +1,89 @@
+//! The one error type of this crate.
+
+use boustro_grid::io::MapError;
+use std::path::PathBuf;
+
+/// Why a map could not be read or reduced. Every variant displays as one line that names
+/// the file and says what was expected.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// A file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The image a ROS YAML names could not be read.
+    #[error("{}: cannot read the image {} named by `image:` ({source})", yaml.display(), image.display())]
+    MissingImage {
+        /// The YAML file.
+        yaml: PathBuf,
+        /// The image path, resolved against the YAML's folder.
+        image: PathBuf,
+        /// What the system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The YAML text is not valid YAML, or a value has the wrong type.
+    #[error("{}{}: {message}", path.display(), location(*line, *column))]
+    Yaml {
+        /// The YAML file.
+        path: PathBuf,
+        /// 1-based line, where the YAML parser gives one.
+        line: Option<u64>,
+        /// 1-based column, where the YAML parser gives one.
+        column: Option<u64>,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A ROS map key is missing or has a value out of range.
+    #[error("{}: {message}", path.display())]
+    BadKey {
+        /// The YAML file.
+        path: PathBuf,
+        /// The key.
+        key: &'static str,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// The image could not be decoded (not a PNG or PGM, truncated, corrupt).
+    #[error("{}: {message}", path.display())]
+    Image {
+        /// The image file.
+        path: PathBuf,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// The map has more cells than allowed; refused before decoding.
+    #[error(
+        "{}: {cols} x {rows} pixels ({rows} rows) exceeds the limit of {limit} cells (raise the cell limit if this is intended)",
+        path.display()
+    )]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Rows (image height).
+        rows: u64,
+        /// Columns (image width).
+        cols: u64,
+        /// The limit in force.
+        limit: u64,
+    },
+    /// An option has a value that cannot work (for example a tool smaller than a cell).
+    #[error("{0}")]
+    BadOption(String),
+    /// A Moving AI or ASCII map could not be read.
+    #[error(transparent)]
+    Map(#[from] MapError),
+}
+
+fn location(line: Option<u64>, column: Option<u64>) -> String {
+    match (line, column) {
+        (Some(l), Some(c)) => format!(":{l}:{c}"),
+        (Some(l), None) => format!(":{l}"),
+        _ => String::new(),
+    }
+}
