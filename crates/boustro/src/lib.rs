@@ -21,7 +21,11 @@
 //!   [`Plan::unreachable`], never quietly left out of the coverage claim.
 //! - **Deterministic.** No hashing, no randomness, no thread-dependent order: the same
 //!   input gives the same path, bit for bit.
-//! - **No printing.** Writers return strings; the CLI decides where they go.
+//! - **No printing.** Writers return strings (or PNG bytes); the CLI decides where they go.
+//! - **Robot maps are a layer of their own.** [`robot`] (the `boustro-io` crate) reads ROS
+//!   map_server and image maps and reduces them to the tool's size; the writers in
+//!   [`output`] turn a plan on such a grid into map-frame waypoints, CSV, a
+//!   `nav_msgs/Path` YAML, GeoJSON and PNG (see `docs/robot-maps.md`).
 //!
 //! ```
 //! use boustro::{plan, default_start, PlanOptions, Grid};
@@ -42,6 +46,7 @@ mod walk;
 pub use boustro_astar as astar;
 pub use boustro_decompose as decompose;
 pub use boustro_grid as grid;
+pub use boustro_io as robot;
 pub use boustro_metrics as metrics;
 pub use boustro_sequence as sequence;
 

@@ -33,6 +33,8 @@
 //!   tool, free only if all its fine cells are free, aligned to the map origin so the
 //!   coarse frame keeps the same origin. The free area this makes uncoverable is
 //!   reported, never hidden.
+//! - **A start the robot can use** ([`start_in_largest_area`]): the paper's lower-left rule
+//!   within the largest free area, since a SLAM map's corner cell is often a speck outside.
 //! - **Errors, not panics.** Every failure is a [`LoadError`] that prints as one line
 //!   naming the file (and line and column where the YAML parser gives them) and what was
 //!   expected.
@@ -67,8 +69,10 @@ mod meta;
 mod raster;
 pub mod reduce;
 pub mod ros;
+mod start;
 
 pub use error::LoadError;
 pub use load::{CellCounts, Format, LoadOptions, LoadedMap, UnknownCells, load};
 pub use meta::MapMeta;
 pub use reduce::{PartialCells, ReduceOptions, Reduced, reduce};
+pub use start::start_in_largest_area;

@@ -1,0 +1,155 @@
+//! PNG pictures of plans, drawn pixel by pixel with the `image` crate (no fonts).
+
+use crate::plan::Plan;
+use boustro_grid::path::{LegKind, TransitionKind};
+use boustro_grid::{Cell, Grid};
+use image::{ImageFormat, Rgb, RgbImage};
+use std::io::Cursor;
+
+/// Drawing options for [`plan_png`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PngOptions {
+    /// Pixels per cell; `None` picks one that makes the longer side about
+    /// [`PngOptions::target_px`] pixels (at least 1, at most 32 per cell).
+    pub cell_px: Option<u32>,
+    /// The size aimed at when `cell_px` is `None`.
+    pub target_px: u32,
+}
+
+impl Default for PngOptions {
+    fn default() -> Self {
+        PngOptions {
+            cell_px: None,
+            target_px: 800,
+        }
+    }
+}
+
+const FREE: Rgb<u8> = Rgb([255, 255, 255]);
+const UNREACHABLE: Rgb<u8> = Rgb([214, 214, 214]);
+const OBSTACLE: Rgb<u8> = Rgb([64, 64, 64]);
+const GRID_LINE: Rgb<u8> = Rgb([232, 232, 232]);
+const SWEEP: Rgb<u8> = Rgb([0, 139, 139]);
+const START: Rgb<u8> = Rgb([44, 160, 44]);
+const END: Rgb<u8> = Rgb([31, 119, 180]);
+
+fn transition_colour(kind: TransitionKind) -> Rgb<u8> {
+    match kind {
+        TransitionKind::AStar | TransitionKind::Shortest => Rgb([214, 39, 40]),
+        TransitionKind::Direct => Rgb([255, 127, 14]),
+        TransitionKind::Adjacent => Rgb([90, 90, 90]),
+        TransitionKind::Straight => Rgb([192, 0, 192]),
+    }
+}
+
+/// Draw a plan as PNG bytes: free cells white, obstacles dark grey, free cells the start
+/// cannot reach light grey, sweeps teal lines, transitions red (A*), orange (direct),
+/// grey (adjacent) or magenta (straight), the start a green square and the end a blue one.
+/// Small maps are scaled up (with faint cell borders from 6 pixels per cell); on large
+/// maps one cell is one pixel and the path is drawn one pixel wide over it.
+///
+/// ```
+/// use boustro::{plan, output::{plan_png, PngOptions}, Cell, Grid, PlanOptions};
+/// let g = Grid::from_ascii("....\n.##.\n....").unwrap();
+/// let p = plan(&g, Cell::new(2, 0), "paper", &PlanOptions::default()).unwrap();
+/// let png = plan_png(&g, &p, &PngOptions { cell_px: Some(10), ..Default::default() }).unwrap();
+/// assert_eq!(&png[..4], b"\x89PNG");
+/// let img = image::load_from_memory(&png).unwrap();
+/// assert_eq!((img.width(), img.height()), (40, 30));
+/// ```
+pub fn plan_png(grid: &Grid, plan: &Plan, opts: &PngOptions) -> image::ImageResult<Vec<u8>> {
+    let img = render(grid, plan, opts);
+    let mut out = Cursor::new(Vec::new());
+    img.write_to(&mut out, ImageFormat::Png)?;
+    Ok(out.into_inner())
+}
+
+fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
+    let (rows, cols) = (grid.rows().max(1), grid.cols().max(1));
+    let px = opts
+        .cell_px
+        .unwrap_or_else(|| opts.target_px / rows.max(cols))
+        .clamp(1, 32);
+    let (w, h) = (cols * px, rows * px);
+    let mut img = RgbImage::from_pixel(w, h, OBSTACLE);
+    let mut reachable = vec![true; grid.len()];
+    for c in &plan.unreachable {
+        if grid.contains(*c) {
+            if let Some(r) = reachable.get_mut(grid.index(*c)) {
+                *r = false;
+            }
+        }
+    }
+    for c in grid.free_cells() {
+        let colour = if reachable.get(grid.index(c)).copied().unwrap_or(true) {
+            FREE
+        } else {
+            UNREACHABLE
+        };
+        fill_rect(&mut img, c.col * px, c.row * px, px, px, colour);
+        if px >= 6 {
+            // faint borders on the right and bottom edges of free cells
+            fill_rect(&mut img, c.col * px + px - 1, c.row * px, 1, px, GRID_LINE);
+            fill_rect(&mut img, c.col * px, c.row * px + px - 1, px, 1, GRID_LINE);
+        }
+    }
+    let centre = |c: Cell| -> (f64, f64) {
+        (
+            (c.col as f64 + 0.5) * px as f64,
+            (c.row as f64 + 0.5) * px as f64,
+        )
+    };
+    let width = (px / 4).max(1);
+    // sweeps first, transitions over them
+    for pass in 0..2 {
+        for leg in &plan.path.legs {
+            let colour = match (leg.kind, pass) {
+                (LegKind::Sweep { .. }, 0) => SWEEP,
+                (LegKind::Transition { kind }, 1) => transition_colour(kind),
+                _ => continue,
+            };
+            let cells = plan.path.leg_cells(leg);
+            for pair in cells.windows(2) {
+                let (a, b) = (centre(pair[0]), centre(pair[1]));
+                draw_line(&mut img, a, b, width, colour);
+            }
+        }
+    }
+    let marker = (px / 2).max(3);
+    let mut square = |c: Cell, colour: Rgb<u8>| {
+        let (x, y) = centre(c);
+        let half = marker as f64 / 2.0;
+        fill_rect_f(&mut img, x - half, y - half, marker, colour);
+    };
+    square(plan.path.start, START);
+    square(plan.path.end(), END);
+    img
+}
+
+fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>) {
+    let (iw, ih) = img.dimensions();
+    for yy in y..(y.saturating_add(h)).min(ih) {
+        for xx in x..(x.saturating_add(w)).min(iw) {
+            img.put_pixel(xx, yy, colour);
+        }
+    }
+}
+
+fn fill_rect_f(img: &mut RgbImage, x: f64, y: f64, size: u32, colour: Rgb<u8>) {
+    let x0 = x.round().max(0.0) as u32;
+    let y0 = y.round().max(0.0) as u32;
+    fill_rect(img, x0, y0, size, size, colour);
+}
+
+/// A line of `width` pixels from `a` to `b` (pixel coordinates), by stamping squares
+/// at every half pixel along it.
+fn draw_line(img: &mut RgbImage, a: (f64, f64), b: (f64, f64), width: u32, colour: Rgb<u8>) {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let steps = (dx.abs().max(dy.abs()) * 2.0).ceil().max(1.0) as u32;
+    let half = width as f64 / 2.0;
+    for i in 0..=steps {
+        let t = i as f64 / steps as f64;
+        let (x, y) = (a.0 + dx * t - half, a.1 + dy * t - half);
+        fill_rect_f(img, x, y, width, colour);
+    }
+}
