@@ -368,3 +368,75 @@ fn view() {
         r.length_over_lower_bound, r.turns, c.start
     );
 }
+
+#[test]
+#[ignore = "timing at scale; run with --release --ignored --nocapture"]
+fn scale() {
+    for n in [50u32, 500, 2000] {
+        let g = generate::random(n, n, 0.2, 1);
+        let c = case(format!("random20 {n}"), g, Target::None);
+        let t = Instant::now();
+        let plan = planner("best")
+            .unwrap()
+            .plan(&c.grid, c.start, &PlanOptions::default())
+            .unwrap();
+        let dt = t.elapsed();
+        let r = Report::new(&c.grid, &plan.path);
+        println!(
+            "{}: {:.1} ms, len/LB {:.4}, turns {}",
+            c.name,
+            dt.as_secs_f64() * 1e3,
+            r.length_over_lower_bound,
+            r.turns
+        );
+    }
+}
+
+/// The targets where they are met today (see the table for the rest): 3-wide
+/// mazes at most 1.05 x the lower bound, boxes seed 3 at most 1.03, and fewer turns than
+/// `paper` on those maps and on trees.
+#[test]
+fn targets_met_on_mazes_and_fewer_turns() {
+    let opts = PlanOptions::default();
+    for s in 1..=3 {
+        let c = case(
+            format!("maze3 s{s}"),
+            generate::maze(49, 49, 3, s),
+            Target::None,
+        );
+        let (_, rb, _) = run("best", &c, &opts);
+        let (_, rp, _) = run("paper", &c, &opts);
+        assert!(
+            rb.length_over_lower_bound <= 1.05,
+            "{}: {}",
+            c.name,
+            rb.length_over_lower_bound
+        );
+        assert!(
+            rb.turns < rp.turns,
+            "{}: {} >= {}",
+            c.name,
+            rb.turns,
+            rp.turns
+        );
+        let t = case(
+            format!("tree s{s}"),
+            generate::maze(49, 49, 1, s),
+            Target::None,
+        );
+        let (_, rb, _) = run("best", &t, &opts);
+        let (_, rp, _) = run("paper", &t, &opts);
+        assert!(rb.turns < rp.turns, "{}", t.name);
+    }
+    let c = case(
+        "boxes s3".into(),
+        generate::boxes(50, 50, 14, 7, 3),
+        Target::None,
+    );
+    let (_, rb, _) = run("best", &c, &opts);
+    assert!(
+        rb.length_over_lower_bound <= 1.03,
+        "{}",
+        rb.length_over_lower_bound
+    );
+}

@@ -1,13 +1,24 @@
 //! The `best` planner: complete, legal coverage walks close to the lower bound, with
 //! few turns.
 //!
-//! Several candidate walks are built and the cheapest (`length + turn_weight * turns`)
-//! is kept:
-//! - on maps whose legal-step graph is a tree, the exact depth-first walk
-//!   ([`tree`]);
-//! - greedy cover walks ([`greedy`]) under a few rule variants, improved by reordering
-//!   their runs of new cells;
-//! - the paper's plan, as a floor: `best` is never longer than `paper`.
+//! Several candidate walks are built and one is kept:
+//! - on maps whose legal-step graph is a tree (1-wide corridors), the exact
+//!   depth-first walk that enters the deepest branch last ([`tree`]); nothing else is
+//!   needed there, it is optimal;
+//! - greedy cover walks ([`greedy`]: step to the unvisited neighbour with the fewest
+//!   unvisited onward neighbours, avoiding local cuts of the unvisited region, then
+//!   straight ahead; when stuck, the geodesically nearest unvisited cell) under three
+//!   rule variants;
+//! - whole-segment sweeps with geodesic (Dijkstra) transitions ([`sweep`]) along rows
+//!   and along columns (on the transposed map), raw and improved;
+//! - every greedy and sweep walk is improved by Or-opt on its order of first entries
+//!   ([`oropt`]), then re-walked with shortest transitions;
+//! - the paper's own plan, as a floor.
+//!
+//! Choice: only walks no longer than the paper's are eligible. With `turn_weight` 0 the
+//! shortest eligible walk with fewer turns than the paper's is returned (the shortest
+//! eligible walk if none has fewer); with `turn_weight` W > 0 the eligible walk with the
+//! least `length + W * turns`.
 //!
 //! Everything is deterministic: fixed tie-breaking, no hashing, no randomness.
 
@@ -36,7 +47,7 @@ impl Planner for Best {
     }
 
     fn description(&self) -> &'static str {
-        "shortest legal walk of several candidates: exact tree walk, greedy cover walks with reordered runs, the paper's plan"
+        "best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, Or-opt), never longer than paper; honours turn_weight"
     }
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
@@ -113,6 +124,9 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         push(board, w, &mut search, false);
         return walks;
     }
+    // on large maps fewer variants (a time budget, the same for every map of the size)
+    let large = board.count > LARGE;
+    let variants = if large { 1 } else { 3 };
     for knobs in [
         greedy::Knobs {
             avoid_split: true,
@@ -126,7 +140,10 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             avoid_split: true,
             straight_first: true,
         },
-    ] {
+    ]
+    .into_iter()
+    .take(variants)
+    {
         let w = greedy::walk(board, s, knobs, &mut search);
         let w = improved(board, &w, &mut search);
         push(board, w, &mut search, false);
@@ -136,7 +153,10 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     let t_reach = reachable(&t_grid, Cell::new(start.col, start.row));
     let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
-    for (b, flip) in [(board, false), (&t_board, true)] {
+    for (b, flip) in [(board, false), (&t_board, true)]
+        .into_iter()
+        .take(if large { 1 } else { 2 })
+    {
         let search = if flip { &mut t_search } else { &mut search };
         let st = b.pos(if flip {
             Cell::new(start.col, start.row)
@@ -151,10 +171,13 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     walks
 }
 
+/// Reachable cells above which only one greedy variant and one sweep axis are tried.
+const LARGE: usize = 200_000;
+
 /// A walk improved by Or-opt on its order of first entries.
 fn improved(board: &Board, walk: &[usize], search: &mut Search) -> Vec<usize> {
     let mut seq = first_visits(board, walk);
-    oropt::improve(board, &mut seq, 3, search);
+    oropt::improve(board, walk, &mut seq, 3, search);
     expand(board, &seq, search)
 }
 
@@ -168,17 +191,11 @@ fn choose(
     paper_turns: usize,
     turn_weight: f64,
 ) -> Vec<Cell> {
-    let debug = std::env::var_os("BEST_DEBUG").is_some();
     let mut scored: Vec<(f64, usize, Vec<Cell>)> = candidates
         .into_iter()
         .map(|c| (cost(&c, 0.0), boustro_metrics::turns(&c).0, c))
         .filter(|(len, _, _)| *len <= paper_len + 1e-9)
         .collect();
-    if debug {
-        for (l, t, _) in &scored {
-            eprintln!("cand len {l:.1} turns {t}");
-        }
-    }
     let key = |&(len, turns, _): &(f64, usize, Vec<Cell>)| -> (bool, f64) {
         if turn_weight == 0.0 {
             (turns >= paper_turns, len)

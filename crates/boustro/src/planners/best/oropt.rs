@@ -16,7 +16,10 @@ use std::collections::VecDeque;
 const NONE: u32 = u32::MAX;
 
 /// Cells settled at most by one distance query.
-const SEARCH_LIMIT: usize = 400;
+const SEARCH_LIMIT: usize = 64;
+
+/// Pairs farther apart than this (octile, in step-cost units) are not searched.
+const SEARCH_RADIUS: u32 = 6 * STRAIGHT;
 
 /// The order as a doubly linked list over board positions.
 struct Tour {
@@ -26,27 +29,63 @@ struct Tour {
     dn: Vec<u32>,
 }
 
-/// Exact geodesic distance in step-cost units, or `None` if farther than the search
-/// bound allows.
-fn dist(board: &Board, search: &mut Search, a: usize, b: usize) -> Option<u32> {
+/// The cost of one legal step from `a` to the neighbouring cell `b`, if legal.
+#[inline]
+fn step_cost(board: &Board, a: usize, b: usize) -> Option<u32> {
+    if !board.free[b] {
+        return None;
+    }
+    let w = board.w;
+    let (dr, dc) = ((a / w).abs_diff(b / w), (a % w).abs_diff(b % w));
+    match dr + dc {
+        1 => Some(STRAIGHT),
+        2 if dr == 1 && board.ndirs == 8 => {
+            let (o1, o2) = ((a / w) * w + b % w, (b / w) * w + a % w);
+            (board.free[o1] && board.free[o2]).then_some(DIAGONAL)
+        }
+        _ => None,
+    }
+}
+
+/// Geodesic distance in step-cost units for cells at most two steps apart (through
+/// one middle cell); `None` for anything farther, which callers treat as "do not
+/// move". Exact whenever it answers.
+fn dist(board: &Board, a: usize, b: usize) -> Option<u32> {
     if a == b {
         return Some(0);
     }
     let w = board.w;
-    let (ar, ac) = (a / w, a % w);
-    let (br, bc) = (b / w, b % w);
-    let (dr, dc) = (ar.abs_diff(br), ac.abs_diff(bc));
-    if dr + dc == 1 {
-        return Some(STRAIGHT);
-    }
-    if dr == 1 && dc == 1 {
-        let o1 = ar * w + bc;
-        let o2 = br * w + ac;
-        match (board.free[o1], board.free[o2]) {
-            (true, true) if board.ndirs == 8 => return Some(DIAGONAL),
-            (true, _) | (_, true) => return Some(2 * STRAIGHT),
-            _ => {}
+    let (dr, dc) = ((a / w).abs_diff(b / w), (a % w).abs_diff(b % w));
+    if dr.max(dc) == 1 {
+        if let Some(c) = step_cost(board, a, b) {
+            return Some(c);
         }
+    } else if dr.max(dc) > 2 {
+        return None;
+    }
+    let mut best: Option<u32> = None;
+    for d in 0..board.ndirs {
+        let m = board.step(a, d);
+        let w2 = (m / w).abs_diff(b / w).max((m % w).abs_diff(b % w));
+        if w2 != 1 {
+            continue;
+        }
+        if let (Some(x), Some(y)) = (step_cost(board, a, m), step_cost(board, m, b)) {
+            if best.is_none_or(|v| x + y < v) {
+                best = Some(x + y);
+            }
+        }
+    }
+    best
+}
+
+/// [`dist`], falling back to an A* search bounded to a few dozen cells.
+fn dist_far(board: &Board, search: &mut Search, a: usize, b: usize) -> Option<u32> {
+    if let Some(d) = dist(board, a, b) {
+        return Some(d);
+    }
+    if board.octile(a, b) > SEARCH_RADIUS {
+        return None;
     }
     search
         .astar(board, a, b, SEARCH_LIMIT, false)
@@ -54,7 +93,17 @@ fn dist(board: &Board, search: &mut Search, a: usize, b: usize) -> Option<u32> {
 }
 
 /// Improve the visiting order `seq` (first entries, `seq[0]` the fixed start) in place.
-pub(crate) fn improve(board: &Board, seq: &mut Vec<usize>, max_chain: usize, search: &mut Search) {
+///
+/// `walk` is the walk `seq` came from: the distance of consecutive first entries is
+/// taken as the length of the walk between them (exact for walks made of shortest
+/// transitions, an upper bound otherwise).
+pub(crate) fn improve(
+    board: &Board,
+    walk: &[usize],
+    seq: &mut Vec<usize>,
+    max_chain: usize,
+    search: &mut Search,
+) {
     let n = seq.len();
     if n < 3 {
         return;
@@ -71,15 +120,22 @@ pub(crate) fn improve(board: &Board, seq: &mut Vec<usize>, max_chain: usize, sea
             t.prev[seq[k + 1]] = seq[k] as u32;
         }
     }
-    for k in 0..n - 1 {
-        // the links of a greedy walk are short except after a dead end; an unbounded
-        // search there is still exact, just slower, and happens once per link
-        t.dn[seq[k]] = match dist(board, search, seq[k], seq[k + 1]) {
-            Some(d) => d,
-            None => search
-                .astar(board, seq[k], seq[k + 1], usize::MAX, false)
-                .map_or(u32::MAX / 4, |(d, _)| d),
-        };
+    {
+        let mut seen = vec![false; len];
+        let mut last: Option<usize> = None;
+        let mut acc = 0u32;
+        for (k, &p) in walk.iter().enumerate() {
+            if k > 0 {
+                acc += step_cost(board, walk[k - 1], p).unwrap_or(2 * STRAIGHT);
+            }
+            if !std::mem::replace(&mut seen[p], true) {
+                if let Some(l) = last {
+                    t.dn[l] = acc;
+                }
+                last = Some(p);
+                acc = 0;
+            }
+        }
     }
     let start = seq[0];
     let mut queue: VecDeque<u32> = VecDeque::new();
@@ -173,7 +229,7 @@ fn try_move(
     let closing = if q == NONE {
         0
     } else {
-        dist(board, search, p, q as usize)?
+        dist_far(board, search, p, q as usize)?
     };
     let out = t.dn[p] + if q == NONE { 0 } else { t.dn[sk] };
     if out <= closing {
@@ -214,13 +270,13 @@ fn try_move(
                     continue;
                 }
                 let (first, last) = if c_is_x { (end, other) } else { (other, end) };
-                let Some(a) = dist(board, search, x, first) else {
+                let Some(a) = dist(board, x, first) else {
                     continue;
                 };
                 let (b, old) = if y == NONE {
                     (0, 0)
                 } else {
-                    match dist(board, search, last, y as usize) {
+                    match dist(board, last, y as usize) {
                         Some(b) => (b, t.dn[x]),
                         None => continue,
                     }
@@ -265,11 +321,11 @@ fn try_move(
     let y = t.next[x];
     t.next[x] = f as u32;
     t.prev[f] = x as u32;
-    t.dn[x] = dist(board, search, x, f).unwrap_or(u32::MAX / 4);
+    t.dn[x] = dist(board, x, f).unwrap_or(u32::MAX / 4);
     t.next[l] = y;
     if y != NONE {
         t.prev[y as usize] = l as u32;
-        t.dn[l] = dist(board, search, l, y as usize).unwrap_or(u32::MAX / 4);
+        t.dn[l] = dist(board, l, y as usize).unwrap_or(u32::MAX / 4);
     } else {
         t.dn[l] = 0;
     }
