@@ -3,9 +3,8 @@
 use anyhow::{Context, Result, bail};
 use boustro::astar::{AStar, Heuristic};
 use boustro::grid::components::Components;
-use boustro::grid::io::{ReadOptions, read_map};
 use boustro::metrics::{Report, validate};
-use boustro::output::{SvgOptions, plan_json, plan_svg};
+use boustro::output::{SvgOptions, plan_json_with_map, plan_svg};
 use boustro::{Cell, Connectivity, Grid, PlanOptions, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write as _;
@@ -14,12 +13,16 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 mod files;
+mod robot;
 
 const EXAMPLES_PLAN: &str = "Examples:
   boustro plan maps/h2.map
   boustro plan maps/h3.map --start 0,0 --json h3.json --svg h3.svg
   boustro plan maps/h1.map maps/h2.map maps/h3.map --planner paper
-  boustro plan maps/h2.map --connectivity 4 --return-home -v";
+  boustro plan maps/h2.map --connectivity 4 --return-home -v
+  boustro plan ../shared/maps/ros/turtlebot3/map.yaml --tool-size 0.3 --png out.png
+  boustro plan map.yaml --tool-size 0.3 --inflate 0.1 --waypoints turns --ros-path path.yaml --csv path.csv
+  boustro plan floor.png --resolution 0.05 --tool-size 0.25 --json plan.json --export-grid planned.map";
 
 const EXAMPLES_ROUTE: &str = "Examples:
   boustro route maps/h3.map --from 0,0 --to 49,49
@@ -28,7 +31,8 @@ const EXAMPLES_ROUTE: &str = "Examples:
 /// Coverage path planning for mobile robots on 2-D occupancy grids.
 ///
 /// Cells are written ROW,COL with row 0 the first map line and column 0 its first
-/// character. Map files: Moving AI `.map`, or ASCII rows of '.' (free) and '#' (blocked).
+/// character. Map files: Moving AI `.map`, ASCII rows of '.' (free) and '#' (blocked),
+/// ROS map_server `.yaml` (with its PGM/PNG image), or a plain PNG/PGM image.
 #[derive(Parser, Debug)]
 #[command(name = "boustro", version, about, long_about = None)]
 struct Cli {
@@ -40,7 +44,7 @@ struct Cli {
 enum Command {
     /// Plan a coverage path of every free cell reachable from the start.
     #[command(after_help = EXAMPLES_PLAN)]
-    Plan(PlanArgs),
+    Plan(Box<PlanArgs>),
     /// Shortest path between two cells (A*).
     #[command(after_help = EXAMPLES_ROUTE)]
     Route(RouteArgs),
@@ -94,7 +98,8 @@ struct PlanArgs {
     /// Map file(s); with several, a summary table is printed.
     #[arg(required = true)]
     maps: Vec<PathBuf>,
-    /// Start cell ROW,COL (default: the free cell nearest the lower-left corner).
+    /// Start cell ROW,COL of the planned grid (default: the free cell nearest the
+    /// lower-left corner; for ROS and image maps, within the largest free area).
     #[arg(long, value_parser = parse_cell)]
     start: Option<Cell>,
     /// Planner (see `boustro planners`).
@@ -121,6 +126,8 @@ struct PlanArgs {
     /// Print the time spent in each stage to stderr.
     #[arg(short, long)]
     verbose: bool,
+    #[command(flatten)]
+    robot: robot::RobotArgs,
 }
 
 #[derive(clap::Args, Debug)]
@@ -163,7 +170,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Plan(args) => cmd_plan(args),
+        Command::Plan(args) => cmd_plan(*args),
         Command::Route(args) => cmd_route(args),
         Command::Stats { maps } => cmd_stats(&maps),
         Command::Planners => {
@@ -176,12 +183,17 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 fn load(path: &Path, max_cells: u64) -> Result<Grid> {
-    Ok(read_map(path, ReadOptions { max_cells })?)
+    robot::load_grid(path, max_cells)
 }
 
 fn cmd_plan(args: PlanArgs) -> Result<()> {
-    if args.maps.len() > 1 && (args.json.is_some() || args.svg.is_some()) {
-        bail!("--json and --svg take one map; give a single map or use them per map");
+    let robot_outputs = args.robot.outputs();
+    if args.maps.len() > 1
+        && (args.json.is_some() || args.svg.is_some() || !robot_outputs.is_empty())
+    {
+        bail!(
+            "output files (--json, --svg, --png, --csv, ...) take one map; give a single map or use them per map"
+        );
     }
     if boustro::planner(&args.planner).is_none() {
         let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
@@ -192,7 +204,11 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         );
     }
     // check output directories before planning, so a long plan does not fail at the end
-    for out in [&args.json, &args.svg].into_iter().flatten() {
+    for out in [&args.json, &args.svg]
+        .into_iter()
+        .flatten()
+        .chain(robot_outputs)
+    {
         files::check_writable(out)?;
     }
     let opts = PlanOptions {
@@ -204,27 +220,32 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     let mut rows = Vec::new();
     for map in &args.maps {
         let t0 = Instant::now();
-        let grid = load(map, args.max_cells)?;
+        let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
+        let grid = prepared.grid();
         let read_time = t0.elapsed();
         let start = match args.start {
             Some(s) => s,
-            None => default_start(&grid)
+            None if prepared.is_robot_map() => boustro::robot::start_in_largest_area(grid)
+                .with_context(|| format!("{}: the planned grid has no free cell", map.display()))?,
+            None => default_start(grid)
                 .with_context(|| format!("{}: the map has no free cell", map.display()))?,
         };
-        let plan = boustro::plan(&grid, start, &args.planner, &opts)
+        let plan = boustro::plan(grid, start, &args.planner, &opts)
             .with_context(|| map.display().to_string())?;
-        let report = Report::new(&grid, &plan.path);
-        let v = validate(&grid, &plan.path, plan.length());
+        let report = Report::new(grid, &plan.path);
+        let v = validate(grid, &plan.path, plan.length());
         let t1 = Instant::now();
         if let Some(out) = &args.json {
-            files::write_atomic(out, plan_json(&grid, &plan).as_bytes())?;
+            let meta = prepared.meta();
+            let map_frame = meta.as_ref().map(|m| (m, args.robot.waypoint_mode()));
+            files::write_atomic(out, plan_json_with_map(grid, &plan, map_frame).as_bytes())?;
         }
         if let Some(out) = &args.svg {
             let title = format!("{} — {} planner", map.display(), plan.planner);
             files::write_atomic(
                 out,
                 plan_svg(
-                    &grid,
+                    grid,
                     &plan,
                     &SvgOptions {
                         title: Some(title),
@@ -234,6 +255,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
                 .as_bytes(),
             )?;
         }
+        robot::write_outputs(&prepared, &plan, &args.robot)?;
         let write_time = t1.elapsed();
         if args.verbose {
             let t = plan.timings;
@@ -248,7 +270,10 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             );
         }
         if args.maps.len() == 1 {
-            print_summary(map, &grid, &plan, &report, &v.summary());
+            if prepared.is_robot_map() || prepared.reduced.is_some() || prepared.meta().is_some() {
+                robot::print_summary(&prepared, start);
+            }
+            print_summary(map, grid, &plan, &report, &v.summary());
         }
         if !v.is_valid() {
             eprintln!("boustro: warning: {}: {}", map.display(), v.summary());

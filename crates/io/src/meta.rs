@@ -103,12 +103,13 @@ impl MapMeta {
     /// ```
     /// use boustro_io::MapMeta;
     /// let m = MapMeta::new(0.05, [-10.0, -10.0, 0.0]).coarsened(6);
-    /// assert!((m.resolution_m - 0.3).abs() < 1e-12);
+    /// assert_eq!(m.resolution_m, 0.3);
     /// assert_eq!(m.origin, [-10.0, -10.0, 0.0]);
     /// ```
     pub fn coarsened(&self, k: u32) -> MapMeta {
         MapMeta {
-            resolution_m: self.resolution_m * k as f64,
+            // rounded to 1e-12 m so that 0.05 * 6 prints as 0.3
+            resolution_m: (self.resolution_m * k as f64 * 1e12).round() / 1e12,
             origin: self.origin,
         }
     }

@@ -14,6 +14,9 @@ pub struct PngOptions {
     pub cell_px: Option<u32>,
     /// The size aimed at when `cell_px` is `None`.
     pub target_px: u32,
+    /// Draw only the bounding box of the free cells plus one cell around it (SLAM maps
+    /// are mostly unknown space around a small scanned area).
+    pub crop: bool,
 }
 
 impl Default for PngOptions {
@@ -21,6 +24,7 @@ impl Default for PngOptions {
         PngOptions {
             cell_px: None,
             target_px: 800,
+            crop: true,
         }
     }
 }
@@ -45,14 +49,15 @@ fn transition_colour(kind: TransitionKind) -> Rgb<u8> {
 /// Draw a plan as PNG bytes: free cells white, obstacles dark grey, free cells the start
 /// cannot reach light grey, sweeps teal lines, transitions red (A*), orange (direct),
 /// grey (adjacent) or magenta (straight), the start a green square and the end a blue one.
-/// Small maps are scaled up (with faint cell borders from 6 pixels per cell); on large
-/// maps one cell is one pixel and the path is drawn one pixel wide over it.
+/// Small maps (or small free areas, with [`PngOptions::crop`]) are scaled up, with faint
+/// cell borders from 6 pixels per cell; on large maps one cell is one pixel and the path
+/// is drawn one pixel wide over it.
 ///
 /// ```
 /// use boustro::{plan, output::{plan_png, PngOptions}, Cell, Grid, PlanOptions};
 /// let g = Grid::from_ascii("....\n.##.\n....").unwrap();
 /// let p = plan(&g, Cell::new(2, 0), "paper", &PlanOptions::default()).unwrap();
-/// let png = plan_png(&g, &p, &PngOptions { cell_px: Some(10), ..Default::default() }).unwrap();
+/// let png = plan_png(&g, &p, &PngOptions { cell_px: Some(10), crop: false, ..Default::default() }).unwrap();
 /// assert_eq!(&png[..4], b"\x89PNG");
 /// let img = image::load_from_memory(&png).unwrap();
 /// assert_eq!((img.width(), img.height()), (40, 30));
@@ -65,12 +70,28 @@ pub fn plan_png(grid: &Grid, plan: &Plan, opts: &PngOptions) -> image::ImageResu
 }
 
 fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
-    let (rows, cols) = (grid.rows().max(1), grid.cols().max(1));
+    // the drawn window of cells: [r0, r1) x [c0, c1)
+    let (mut r0, mut c0, mut r1, mut c1) = (0, 0, grid.rows().max(1), grid.cols().max(1));
+    if opts.crop && grid.free_count() > 0 {
+        let (mut lo_r, mut lo_c, mut hi_r, mut hi_c) = (u32::MAX, u32::MAX, 0, 0);
+        for c in grid.free_cells() {
+            lo_r = lo_r.min(c.row);
+            lo_c = lo_c.min(c.col);
+            hi_r = hi_r.max(c.row);
+            hi_c = hi_c.max(c.col);
+        }
+        r0 = lo_r.saturating_sub(1);
+        c0 = lo_c.saturating_sub(1);
+        r1 = (hi_r + 2).min(grid.rows());
+        c1 = (hi_c + 2).min(grid.cols());
+    }
+    let (rows, cols) = (r1 - r0, c1 - c0);
     let px = opts
         .cell_px
         .unwrap_or_else(|| opts.target_px / rows.max(cols))
         .clamp(1, 32);
     let (w, h) = (cols * px, rows * px);
+    let inside = |c: Cell| c.row >= r0 && c.row < r1 && c.col >= c0 && c.col < c1;
     let mut img = RgbImage::from_pixel(w, h, OBSTACLE);
     let mut reachable = vec![true; grid.len()];
     for c in &plan.unreachable {
@@ -81,22 +102,27 @@ fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
         }
     }
     for c in grid.free_cells() {
+        // free cells are inside the window by construction; guard anyway
+        if !inside(c) {
+            continue;
+        }
+        let (x, y) = ((c.col - c0) * px, (c.row - r0) * px);
         let colour = if reachable.get(grid.index(c)).copied().unwrap_or(true) {
             FREE
         } else {
             UNREACHABLE
         };
-        fill_rect(&mut img, c.col * px, c.row * px, px, px, colour);
+        fill_rect(&mut img, x, y, px, px, colour);
         if px >= 6 {
             // faint borders on the right and bottom edges of free cells
-            fill_rect(&mut img, c.col * px + px - 1, c.row * px, 1, px, GRID_LINE);
-            fill_rect(&mut img, c.col * px, c.row * px + px - 1, px, 1, GRID_LINE);
+            fill_rect(&mut img, x + px - 1, y, 1, px, GRID_LINE);
+            fill_rect(&mut img, x, y + px - 1, px, 1, GRID_LINE);
         }
     }
     let centre = |c: Cell| -> (f64, f64) {
         (
-            (c.col as f64 + 0.5) * px as f64,
-            (c.row as f64 + 0.5) * px as f64,
+            (c.col as f64 - c0 as f64 + 0.5) * px as f64,
+            (c.row as f64 - r0 as f64 + 0.5) * px as f64,
         )
     };
     let width = (px / 4).max(1);
@@ -136,9 +162,12 @@ fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>
 }
 
 fn fill_rect_f(img: &mut RgbImage, x: f64, y: f64, size: u32, colour: Rgb<u8>) {
-    let x0 = x.round().max(0.0) as u32;
-    let y0 = y.round().max(0.0) as u32;
-    fill_rect(img, x0, y0, size, size, colour);
+    // negative corners clip at the image edge
+    let (x, y) = (x.round(), y.round());
+    let (x0, y0) = (x.max(0.0) as u32, y.max(0.0) as u32);
+    let w = (size as f64 + x.min(0.0)).max(0.0) as u32;
+    let h = (size as f64 + y.min(0.0)).max(0.0) as u32;
+    fill_rect(img, x0, y0, w, h, colour);
 }
 
 /// A line of `width` pixels from `a` to `b` (pixel coordinates), by stamping squares

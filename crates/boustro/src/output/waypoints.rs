@@ -212,16 +212,7 @@ mod tests {
         // yaw leaves each turning point along the next leg
         let pi = std::f64::consts::PI;
         let yaws: Vec<f64> = t.iter().map(|w| w.yaw).collect();
-        assert_eq!(
-            yaws,
-            vec![
-                0.0,
-                -pi / 4.0,
-                -pi / 2.0,
-                pi,
-                pi
-            ]
-        );
+        assert_eq!(yaws, vec![0.0, -pi / 4.0, -pi / 2.0, pi, pi]);
         assert_eq!(
             waypoints(&walk, 3, &meta, WaypointMode::All).len(),
             walk.len()

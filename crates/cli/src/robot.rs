@@ -1,0 +1,384 @@
+//! Robot maps on the command line: reading ROS and image maps, reducing them to the
+//! tool's size, and writing waypoints, CSV, ROS paths, GeoJSON, PNG and the planned grid.
+
+use crate::files;
+use anyhow::{Result, bail};
+use boustro::Grid;
+use boustro::grid::io::to_movingai;
+use boustro::output::{
+    PngOptions, WaypointMode, path_geojson, plan_png, ros_path_yaml, waypoints, waypoints_csv,
+};
+use boustro::robot::reduce::{inflate_cells_for, tool_cells_for};
+use boustro::robot::{
+    Format, LoadOptions, LoadedMap, MapMeta, PartialCells, ReduceOptions, Reduced, UnknownCells,
+    load, reduce,
+};
+use clap::ValueEnum;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum FormatArg {
+    /// ROS map_server YAML plus its PGM/PNG image.
+    Ros,
+    /// Plain PNG or PGM image.
+    Image,
+    /// Moving AI .map.
+    Movingai,
+    /// ASCII rows of '.' and '#'.
+    Ascii,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum UnknownArg {
+    /// Unknown cells are blocked.
+    Obstacle,
+    /// Unknown cells are free.
+    Free,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum PartialArg {
+    /// A coarse cell is free only if all its fine cells are (the default).
+    All,
+    /// Free if more than half of its fine cells are: the tool may overlap obstacles.
+    Majority,
+    /// Free if any fine cell is: the tool overlaps obstacles; not for driving.
+    Any,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum WaypointsArg {
+    /// Every cell of the path.
+    All,
+    /// Only the start, the end and the cells where the heading changes.
+    Turns,
+}
+
+/// Options of `plan` for robot maps (flattened into its arguments).
+#[derive(clap::Args, Debug)]
+#[command(next_help_heading = "Robot maps")]
+pub struct RobotArgs {
+    /// Read the map as this format instead of choosing by extension
+    /// (.yaml/.yml ROS, .png/.pgm image, .map Moving AI, .txt ASCII).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+    /// What unknown cells of a ROS map (or transparent pixels of an image) become.
+    #[arg(long, value_enum, default_value = "obstacle")]
+    pub unknown: UnknownArg,
+    /// Plain images: a pixel is free if its grey value is at least this [default: 250].
+    #[arg(long, value_name = "GREY")]
+    pub free_threshold: Option<u8>,
+    /// Metres per cell for maps that carry none (images, .map, ASCII); gives them a map
+    /// frame with origin (0, 0).
+    #[arg(long, value_name = "METERS")]
+    pub resolution: Option<f64>,
+    /// Plan for a square tool this wide: each planned cell is k x k map cells with
+    /// k = floor(tool / resolution).
+    #[arg(long, value_name = "METERS", conflicts_with = "tool_cells")]
+    pub tool_size: Option<f64>,
+    /// Plan for a tool K map cells wide (no resolution needed).
+    #[arg(long, value_name = "K")]
+    pub tool_cells: Option<u32>,
+    /// Relax the reduction: a coarse cell with blocked fine cells is free by this rule
+    /// (alone: majority).
+    #[arg(long, value_enum, value_name = "RULE", num_args = 0..=1, default_missing_value = "majority")]
+    pub partial_cells: Option<PartialArg>,
+    /// Keep this clearance from obstacles: map cells within it are blocked before the
+    /// reduction.
+    #[arg(long, value_name = "METERS")]
+    pub inflate: Option<f64>,
+    /// Write the grid actually planned on (after reduction and inflation) as a Moving AI
+    /// map; path cells in --json are cells of this grid.
+    #[arg(long, value_name = "FILE.map")]
+    pub export_grid: Option<PathBuf>,
+    /// Waypoints in --json, --csv, --ros-path and --geojson: every cell or only turning
+    /// points.
+    #[arg(long, value_enum, default_value = "all")]
+    pub waypoints: WaypointsArg,
+    /// Write the waypoints as CSV (x,y,yaw in metres and radians, map frame).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Write the waypoints as a nav_msgs/Path YAML (frame_id map) for a ROS 2 node.
+    #[arg(long, value_name = "FILE")]
+    pub ros_path: Option<PathBuf>,
+    /// Write the path as a GeoJSON LineString in map coordinates (metres).
+    #[arg(long, value_name = "FILE")]
+    pub geojson: Option<PathBuf>,
+    /// Draw the plan as PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+impl RobotArgs {
+    /// Every output file asked for.
+    pub fn outputs(&self) -> Vec<&PathBuf> {
+        [
+            &self.export_grid,
+            &self.csv,
+            &self.ros_path,
+            &self.geojson,
+            &self.png,
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    fn waypoint_outputs(&self) -> Vec<(&'static str, &PathBuf)> {
+        [
+            ("--csv", &self.csv),
+            ("--ros-path", &self.ros_path),
+            ("--geojson", &self.geojson),
+        ]
+        .into_iter()
+        .filter_map(|(n, p)| p.as_ref().map(|p| (n, p)))
+        .collect()
+    }
+
+    pub fn waypoint_mode(&self) -> WaypointMode {
+        match self.waypoints {
+            WaypointsArg::All => WaypointMode::All,
+            WaypointsArg::Turns => WaypointMode::Turns,
+        }
+    }
+
+    fn load_options(&self, max_cells: u64) -> LoadOptions {
+        LoadOptions {
+            format: self.format.map(|f| match f {
+                FormatArg::Ros => Format::Ros,
+                FormatArg::Image => Format::Image,
+                FormatArg::Movingai => Format::MovingAi,
+                FormatArg::Ascii => Format::Ascii,
+            }),
+            unknown: match self.unknown {
+                UnknownArg::Obstacle => UnknownCells::Obstacle,
+                UnknownArg::Free => UnknownCells::Free,
+            },
+            free_threshold: self
+                .free_threshold
+                .unwrap_or(LoadOptions::DEFAULT_FREE_THRESHOLD),
+            resolution_m: self.resolution,
+            max_cells,
+        }
+    }
+}
+
+/// A map read and reduced, ready to plan on.
+#[derive(Debug)]
+pub struct Prepared {
+    /// The map as read.
+    pub fine: LoadedMap,
+    /// The reduction, if a tool size or inflation was asked for.
+    pub reduced: Option<Reduced>,
+    /// The tool width asked for in metres, if given that way.
+    pub tool_m: Option<f64>,
+}
+
+impl Prepared {
+    /// The grid to plan on.
+    pub fn grid(&self) -> &Grid {
+        match &self.reduced {
+            Some(r) => &r.grid,
+            None => &self.fine.grid,
+        }
+    }
+
+    /// The map frame of the grid planned on.
+    pub fn meta(&self) -> Option<MapMeta> {
+        match &self.reduced {
+            Some(r) => r.meta,
+            None => self.fine.meta,
+        }
+    }
+
+    /// True for ROS and image maps, whose default start is in the largest free area.
+    pub fn is_robot_map(&self) -> bool {
+        matches!(self.fine.format, Format::Ros | Format::Image)
+    }
+}
+
+/// Read a map of any format with default options (for `route` and `stats`).
+pub fn load_grid(path: &Path, max_cells: u64) -> Result<Grid> {
+    let opts = LoadOptions {
+        max_cells,
+        ..LoadOptions::default()
+    };
+    Ok(load(path, &opts)?.grid)
+}
+
+/// Read `path` and reduce it as the options ask, checking every option against the map
+/// before any planning.
+pub fn prepare(path: &Path, args: &RobotArgs, max_cells: u64) -> Result<Prepared> {
+    let fine = load(path, &args.load_options(max_cells))?;
+    if fine.format == Format::Ros {
+        if args.resolution.is_some() {
+            bail!(
+                "{}: --resolution is for maps without one; a ROS map's resolution comes from its YAML",
+                path.display()
+            );
+        }
+        if args.free_threshold.is_some() {
+            bail!(
+                "{}: --free-threshold is for plain images; a ROS map's thresholds come from its YAML (free_thresh, occupied_thresh)",
+                path.display()
+            );
+        }
+    }
+    let need_meta = |what: &str| -> Result<MapMeta> {
+        fine.meta.ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: {what} needs map coordinates, but this {} map has no resolution (give --resolution METERS)",
+                path.display(),
+                fine.format.name()
+            )
+        })
+    };
+    let tool_cells = match (args.tool_size, args.tool_cells) {
+        (Some(m), _) => Some(tool_cells_for(m, need_meta("--tool-size")?.resolution_m)?),
+        (None, Some(0)) => bail!("--tool-cells 0 (expected at least 1 map cell per planned cell)"),
+        (None, k) => k,
+    };
+    let inflate_cells = match args.inflate {
+        Some(m) => inflate_cells_for(m, need_meta("--inflate")?.resolution_m)?,
+        None => 0,
+    };
+    for (flag, _) in args.waypoint_outputs() {
+        need_meta(flag)?;
+    }
+    let partial = match args.partial_cells {
+        None | Some(PartialArg::All) => PartialCells::All,
+        Some(PartialArg::Majority) => PartialCells::Majority,
+        Some(PartialArg::Any) => PartialCells::Any,
+    };
+    let reduced = if tool_cells.is_some() || inflate_cells > 0 || args.partial_cells.is_some() {
+        let opts = ReduceOptions {
+            tool_cells: tool_cells.unwrap_or(1),
+            partial,
+            inflate_cells,
+        };
+        Some(reduce(&fine.grid, fine.meta.as_ref(), &opts)?)
+    } else {
+        None
+    };
+    Ok(Prepared {
+        fine,
+        reduced,
+        tool_m: args.tool_size,
+    })
+}
+
+/// Lines for the plan summary about how the map was read and reduced.
+pub fn print_summary(p: &Prepared, start: boustro::Cell) {
+    let f = &p.fine;
+    let c = f.counts;
+    let read = match &f.ros {
+        Some(info) => format!(
+            "ROS map_server ({}, negate {}, occupied_thresh {}, free_thresh {})",
+            info.mode.name(),
+            u8::from(info.negate),
+            info.occupied_thresh,
+            info.free_thresh
+        ),
+        None => f.format.name().to_string(),
+    };
+    let res = f
+        .meta
+        .map(|m| format!(" of {} m", m.resolution_m))
+        .unwrap_or_default();
+    let unknown = if c.unknown > 0 {
+        format!(", {} unknown", c.unknown)
+    } else {
+        String::new()
+    };
+    println!(
+        "read        {read}: {} x {} cells{res}; {} free, {} occupied{unknown}",
+        f.grid.rows(),
+        f.grid.cols(),
+        c.free,
+        c.occupied
+    );
+    if let Some(r) = &p.reduced {
+        let tool = match (p.tool_m, f.meta) {
+            (Some(m), Some(meta)) => format!(
+                "tool {m} m = {k} x {k} cells of {} m",
+                meta.resolution_m,
+                k = r.tool_cells
+            ),
+            _ => format!("tool {k} x {k} cells", k = r.tool_cells),
+        };
+        let area = |cells: usize| -> String {
+            match f.meta {
+                Some(m) => format!("{cells} cells, {:.2} m²", cells as f64 * m.cell_area_m2()),
+                None => format!("{cells} cells"),
+            }
+        };
+        let pct = if r.fine_free > 0 {
+            100.0 * r.uncoverable as f64 / r.fine_free as f64
+        } else {
+            0.0
+        };
+        println!(
+            "reduction   {tool}; planned on {} x {} cells ({} free){}",
+            r.grid.rows(),
+            r.grid.cols(),
+            r.grid.free_count(),
+            if r.inflated > 0 {
+                format!("; inflation blocked {}", area(r.inflated))
+            } else {
+                String::new()
+            }
+        );
+        let (lost, total) = match f.meta {
+            Some(m) => (
+                format!("{:.2} m²", r.uncoverable as f64 * m.cell_area_m2()),
+                format!("{:.2} m²", r.fine_free as f64 * m.cell_area_m2()),
+            ),
+            None => (
+                format!("{} cells", r.uncoverable),
+                format!("{} cells", r.fine_free),
+            ),
+        };
+        println!(
+            "uncoverable {lost} of {total} free ({pct:.1} %, {} of {} map cells) lies in no free planned cell",
+            r.uncoverable, r.fine_free
+        );
+    }
+    if let Some(m) = p.meta() {
+        let (x, y) = m.cell_centre(p.grid().rows(), start);
+        println!(
+            "map frame   {} m per planned cell, origin ({}, {}, {}); start at x {x:.3} m, y {y:.3} m",
+            m.resolution_m, m.origin[0], m.origin[1], m.origin[2]
+        );
+    }
+}
+
+/// Write the robot outputs asked for (all atomically).
+pub fn write_outputs(p: &Prepared, plan: &boustro::Plan, args: &RobotArgs) -> Result<()> {
+    let grid = p.grid();
+    if let Some(out) = &args.export_grid {
+        files::write_atomic(out, to_movingai(grid).as_bytes())?;
+    }
+    if let Some(out) = &args.png {
+        let png = plan_png(grid, plan, &PngOptions::default())
+            .map_err(|e| anyhow::anyhow!("cannot encode {}: {e}", out.display()))?;
+        files::write_atomic(out, &png)?;
+    }
+    let outs = args.waypoint_outputs();
+    if outs.is_empty() {
+        return Ok(());
+    }
+    let Some(meta) = p.meta() else {
+        // prepare() refused this already
+        bail!("waypoint outputs need map coordinates (give --resolution METERS)");
+    };
+    let wps = waypoints(&plan.path.cells, grid.rows(), &meta, args.waypoint_mode());
+    for (flag, out) in outs {
+        let text = match flag {
+            "--csv" => waypoints_csv(&wps),
+            "--ros-path" => ros_path_yaml(&wps, "map"),
+            _ => path_geojson(&wps),
+        };
+        files::write_atomic(out, text.as_bytes())?;
+    }
+    Ok(())
+}
