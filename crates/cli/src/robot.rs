@@ -80,7 +80,7 @@ pub struct RobotArgs {
     #[arg(long, value_name = "K")]
     pub tool_cells: Option<u32>,
     /// Relax the reduction: a coarse cell with blocked fine cells is free by this rule
-    /// (alone: majority).
+    /// (alone: majority; put it after the map file or give the rule).
     #[arg(long, value_enum, value_name = "RULE", num_args = 0..=1, default_missing_value = "majority")]
     pub partial_cells: Option<PartialArg>,
     /// Keep this clearance from obstacles: map cells within it are blocked before the

@@ -324,3 +324,25 @@ fn format_by_extension_override_and_contents() {
     let e = err(&d.join("missing.map"), &LoadOptions::default());
     assert!(e.contains("missing.map"), "{e}");
 }
+
+#[test]
+fn pgm_maxval_and_16_bit_are_scaled_to_8_bit() {
+    let d = tempdir("maxval");
+    // maxval 100: 100 is white (free), 50 mid grey, 0 black
+    std::fs::write(d.join("m.pgm"), "P2\n3 1\n100\n100 50 0\n").unwrap();
+    let map = load(&d.join("m.pgm"), &LoadOptions::default()).unwrap();
+    assert_eq!(map.grid.to_ascii(), ".##\n");
+    // 16-bit binary: 65535 white, 32768 grey
+    let mut b = b"P5\n2 1\n65535\n".to_vec();
+    b.extend([0xff, 0xff, 0x80, 0x00]);
+    std::fs::write(d.join("w.pgm"), &b).unwrap();
+    let map = load(&d.join("w.pgm"), &LoadOptions::default()).unwrap();
+    assert_eq!(map.grid.to_ascii(), ".#\n");
+    // a ROS map over the maxval-100 image: 50 of 100 is p = 0.5, unknown
+    std::fs::write(d.join("m.yaml"), YAML).unwrap();
+    let map = load(&d.join("m.yaml"), &LoadOptions::default()).unwrap();
+    assert_eq!(
+        (map.counts.free, map.counts.unknown, map.counts.occupied),
+        (1, 1, 1)
+    );
+}
