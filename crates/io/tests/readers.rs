@@ -346,3 +346,29 @@ fn pgm_maxval_and_16_bit_are_scaled_to_8_bit() {
         (1, 1, 1)
     );
 }
+
+mod no_panic {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        /// Arbitrary bytes, or a valid PGM header followed by arbitrary bytes, read as an image
+        /// or as a ROS YAML: an error or a map, never a panic.
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200), pgm in any::<bool>()) {
+            let d = std::env::temp_dir().join(format!("boustro-io-fuzz-{}", std::process::id()));
+            std::fs::create_dir_all(&d).unwrap();
+            let mut data = if pgm { b"P5\n# c\n7 5\n255\n".to_vec() } else { Vec::new() };
+            data.extend(&bytes);
+            std::fs::write(d.join("x.pgm"), &data).unwrap();
+            let _ = load(&d.join("x.pgm"), &LoadOptions::default());
+            let mut yaml = b"image: x.pgm\nresolution: 0.05\n".to_vec();
+            yaml.extend(&bytes);
+            std::fs::write(d.join("x.yaml"), &yaml).unwrap();
+            if let Err(e) = load(&d.join("x.yaml"), &LoadOptions::default()) {
+                prop_assert!(!e.to_string().contains('\n'), "{}", e);
+            }
+        }
+    }
+}
