@@ -15,7 +15,11 @@ pub fn repo_root() -> PathBuf {
 
 /// A rayon pool of `RAYON_NUM_THREADS` threads (default 2, the project's machine).
 pub fn pool() -> anyhow::Result<rayon::ThreadPool> {
-    let n = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.parse().ok()).filter(|&n| n > 0).unwrap_or(2);
+    let n = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&n| n > 0)
+        .unwrap_or(2);
     Ok(rayon::ThreadPoolBuilder::new().num_threads(n).build()?)
 }
 
@@ -41,7 +45,11 @@ pub fn mask_timings(text: &str) -> String {
                         .map(str::trim_end)
                         .is_some_and(|n| !n.is_empty() && n.parse::<f64>().is_ok())
                 });
-                if is_time { " <time> ".to_string() } else { cell.to_string() }
+                if is_time {
+                    " <time> ".to_string()
+                } else {
+                    cell.to_string()
+                }
             })
             .collect();
         out.push_str(&cells.join("|"));
@@ -65,7 +73,10 @@ pub fn fmt_time(d: std::time::Duration) -> String {
 
 /// The median wall-clock time of running `f`: once to warm up, then repeated until about
 /// `budget` has passed (at least 3 and at most 1001 runs).
-pub fn median_time<T>(budget: std::time::Duration, mut f: impl FnMut() -> T) -> std::time::Duration {
+pub fn median_time<T>(
+    budget: std::time::Duration,
+    mut f: impl FnMut() -> T,
+) -> std::time::Duration {
     let t = std::time::Instant::now();
     std::hint::black_box(f());
     let first = t.elapsed().max(std::time::Duration::from_nanos(1));

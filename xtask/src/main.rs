@@ -43,12 +43,18 @@ fn run(cli: Cli) -> Result<()> {
             if check {
                 let stale = repro.stale_files(&root)?;
                 if !stale.is_empty() {
-                    anyhow::bail!("out of date: {} (run `cargo xtask reproduce-paper`)", stale.join(", "));
+                    anyhow::bail!(
+                        "out of date: {} (run `cargo xtask reproduce-paper`)",
+                        stale.join(", ")
+                    );
                 }
                 eprintln!("docs/reproduction.md and docs/figures are up to date");
             } else {
                 repro.write(&root)?;
-                eprintln!("wrote docs/reproduction.md and docs/figures/h1.svg, h2.svg, h3.svg in {:.0} ms", t.elapsed().as_secs_f64() * 1e3);
+                eprintln!(
+                    "wrote docs/reproduction.md and docs/figures/h1.svg, h2.svg, h3.svg in {:.0} ms",
+                    t.elapsed().as_secs_f64() * 1e3
+                );
             }
         }
     }

@@ -6,9 +6,9 @@
 //! recomputed from the paper's own Tables 1-2 with its own Eq. 9-12, and ours.
 
 use anyhow::{Context, Result};
-use boustro::grid::io::{read_map, ReadOptions};
-use boustro::metrics::{validate, Report, Validation};
-use boustro::output::{plan_svg, SvgOptions};
+use boustro::grid::io::{ReadOptions, read_map};
+use boustro::metrics::{Report, Validation, validate};
+use boustro::output::{SvgOptions, plan_svg};
 use boustro::{Cell, Grid, Plan, PlanOptions};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -55,18 +55,87 @@ pub struct PaperRow {
 
 /// The paper's Tables 1-3.
 pub const PAPER: [PaperRow; 3] = [
-    PaperRow { name: "H1", side: 5, free: 21, obstacles: 4, cells: 7, total_path: 38.5, astar: 4, density: 100.00, rate: 33.33, avg_cell: 4.67, efficiency: 1.000, corner: Corner::LowerLeft },
-    PaperRow { name: "H2", side: 15, free: 189, obstacles: 36, cells: 27, total_path: 420.5, astar: 22, density: 96.97, rate: 28.57, avg_cell: 6.36, efficiency: 0.970, corner: Corner::LowerLeft },
-    PaperRow { name: "H3", side: 50, free: 2227, obstacles: 273, cells: 77, total_path: 4900.5, astar: 55, density: 91.74, rate: 25.00, avg_cell: 6.97, efficiency: 0.917, corner: Corner::TopLeft },
+    PaperRow {
+        name: "H1",
+        side: 5,
+        free: 21,
+        obstacles: 4,
+        cells: 7,
+        total_path: 38.5,
+        astar: 4,
+        density: 100.00,
+        rate: 33.33,
+        avg_cell: 4.67,
+        efficiency: 1.000,
+        corner: Corner::LowerLeft,
+    },
+    PaperRow {
+        name: "H2",
+        side: 15,
+        free: 189,
+        obstacles: 36,
+        cells: 27,
+        total_path: 420.5,
+        astar: 22,
+        density: 96.97,
+        rate: 28.57,
+        avg_cell: 6.36,
+        efficiency: 0.970,
+        corner: Corner::LowerLeft,
+    },
+    PaperRow {
+        name: "H3",
+        side: 50,
+        free: 2227,
+        obstacles: 273,
+        cells: 77,
+        total_path: 4900.5,
+        astar: 55,
+        density: 91.74,
+        rate: 25.00,
+        avg_cell: 6.97,
+        efficiency: 0.917,
+        corner: Corner::TopLeft,
+    },
 ];
 
 /// The paper's qualitative Table 4, as printed: method, coverage, path, time, collisions.
 pub const PAPER_TABLE4: [(&str, &str, &str, &str, &str); 5] = [
-    ("Boustrophedon [1,5]", "95–98", "Medium (high redundancy)", "Low", "None (static environment)"),
-    ("Zigzag / Spiral [7]", "92–96", "Medium-High", "Low", "1–2 (high-density obstacles)"),
-    ("TSP-based CPP [8,10]", "97–99", "Low-Medium", "Medium-High", "None (low obstacles)"),
-    ("A*-assisted transition [12,13]", "98–100", "Low", "Medium", "None (high obstacles)"),
-    ("Proposed Method (Ours)", "99–100", "Low", "Medium-Low", "None (high obstacles)"),
+    (
+        "Boustrophedon [1,5]",
+        "95–98",
+        "Medium (high redundancy)",
+        "Low",
+        "None (static environment)",
+    ),
+    (
+        "Zigzag / Spiral [7]",
+        "92–96",
+        "Medium-High",
+        "Low",
+        "1–2 (high-density obstacles)",
+    ),
+    (
+        "TSP-based CPP [8,10]",
+        "97–99",
+        "Low-Medium",
+        "Medium-High",
+        "None (low obstacles)",
+    ),
+    (
+        "A*-assisted transition [12,13]",
+        "98–100",
+        "Low",
+        "Medium",
+        "None (high obstacles)",
+    ),
+    (
+        "Proposed Method (Ours)",
+        "99–100",
+        "Low",
+        "Medium-Low",
+        "None (high obstacles)",
+    ),
 ];
 
 /// One planner's result on one map.
@@ -122,7 +191,9 @@ pub struct Reproduction {
 pub fn corner_start(grid: &Grid, corner: Corner) -> Option<Cell> {
     match corner {
         Corner::LowerLeft => boustro::default_start(grid),
-        Corner::TopLeft => grid.free_cells().min_by_key(|&c| (c.dist2(Cell::new(0, 0)), c.row, c.col)),
+        Corner::TopLeft => grid
+            .free_cells()
+            .min_by_key(|&c| (c.dist2(Cell::new(0, 0)), c.row, c.col)),
     }
 }
 
@@ -136,23 +207,37 @@ pub fn run(root: &Path) -> Result<Reproduction> {
 pub fn run_in(root: &Path, pool: &rayon::ThreadPool) -> Result<Reproduction> {
     let mut maps = Vec::new();
     for paper in PAPER {
-        let path = root.join("maps").join(format!("{}.map", paper.name.to_lowercase()));
+        let path = root
+            .join("maps")
+            .join(format!("{}.map", paper.name.to_lowercase()));
         let grid = read_map(&path, ReadOptions::default())?;
-        let start = corner_start(&grid, paper.corner).with_context(|| format!("{}: no free cell", path.display()))?;
+        let start = corner_start(&grid, paper.corner)
+            .with_context(|| format!("{}: no free cell", path.display()))?;
         maps.push((paper, grid, start));
     }
-    let jobs: Vec<(usize, &'static dyn boustro::Planner)> =
-        (0..maps.len()).flat_map(|m| boustro::planners().iter().map(move |&p| (m, p))).collect();
+    let jobs: Vec<(usize, &'static dyn boustro::Planner)> = (0..maps.len())
+        .flat_map(|m| boustro::planners().iter().map(move |&p| (m, p)))
+        .collect();
     let opts = PlanOptions::default();
     let results: Vec<Result<PlannerResult>> = pool.install(|| {
         jobs.par_iter()
             .map(|&(m, planner)| {
                 let (paper, grid, start) = &maps[m];
-                let plan = planner.plan(grid, *start, &opts).with_context(|| format!("{} {}", paper.name, planner.name()))?;
-                let time = crate::median_time(Duration::from_millis(15), || planner.plan(grid, *start, &opts));
+                let plan = planner
+                    .plan(grid, *start, &opts)
+                    .with_context(|| format!("{} {}", paper.name, planner.name()))?;
+                let time = crate::median_time(Duration::from_millis(15), || {
+                    planner.plan(grid, *start, &opts)
+                });
                 let report = Report::new(grid, &plan.path);
                 let validation = validate(grid, &plan.path, plan.length());
-                Ok(PlannerResult { planner: planner.name().to_string(), plan, report, validation, time })
+                Ok(PlannerResult {
+                    planner: planner.name().to_string(),
+                    plan,
+                    report,
+                    validation,
+                    time,
+                })
             })
             .collect()
     });
@@ -160,8 +245,16 @@ pub fn run_in(root: &Path, pool: &rayon::ThreadPool) -> Result<Reproduction> {
     let maps: Vec<MapResult> = maps
         .into_iter()
         .map(|(paper, grid, start)| {
-            let results = results.by_ref().take(boustro::planners().len()).collect::<Result<Vec<_>>>()?;
-            Ok(MapResult { paper, grid, start, results })
+            let results = results
+                .by_ref()
+                .take(boustro::planners().len())
+                .collect::<Result<Vec<_>>>()?;
+            Ok(MapResult {
+                paper,
+                grid,
+                start,
+                results,
+            })
         })
         .collect::<Result<_>>()?;
     let tables = tables(&maps);
@@ -170,13 +263,32 @@ pub fn run_in(root: &Path, pool: &rayon::ThreadPool) -> Result<Reproduction> {
         .enumerate()
         .filter_map(|(k, m)| {
             let r = m.of("paper")?;
-            let title = format!("Figure {}. {} ({}x{}), paper planner, start {}", k + 1, m.paper.name, m.grid.rows(), m.grid.cols(), m.start);
-            let svg = plan_svg(&m.grid, &r.plan, &SvgOptions { title: Some(title), ..SvgOptions::default() });
+            let title = format!(
+                "Figure {}. {} ({}x{}), paper planner, start {}",
+                k + 1,
+                m.paper.name,
+                m.grid.rows(),
+                m.grid.cols(),
+                m.start
+            );
+            let svg = plan_svg(
+                &m.grid,
+                &r.plan,
+                &SvgOptions {
+                    title: Some(title),
+                    ..SvgOptions::default()
+                },
+            );
             Some((format!("{}.svg", m.paper.name.to_lowercase()), svg))
         })
         .collect();
     let document = document(&maps, &tables);
-    Ok(Reproduction { maps, tables, document, figures })
+    Ok(Reproduction {
+        maps,
+        tables,
+        document,
+        figures,
+    })
 }
 
 fn paper_recomputed(p: &PaperRow) -> (f64, f64, f64) {
@@ -190,62 +302,150 @@ fn paper_recomputed(p: &PaperRow) -> (f64, f64, f64) {
 pub fn tables(maps: &[MapResult]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "### Table 1. Map properties\n");
-    let _ = writeln!(s, "| Map | Size (paper) | Size (ours) | Free grids (paper) | Free grids (ours) | Obstacle grids (paper) | Obstacle grids (ours) | Start (ours) | Reachable free (ours) |");
+    let _ = writeln!(
+        s,
+        "| Map | Size (paper) | Size (ours) | Free grids (paper) | Free grids (ours) | Obstacle grids (paper) | Obstacle grids (ours) | Start (ours) | Reachable free (ours) |"
+    );
     let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|---|---:|");
     for m in maps {
         let p = &m.paper;
         let reach = m.of("paper").map_or(0, |r| r.report.reachable_cells);
-        let _ = writeln!(s, "| {} | {}x{} | {}x{} | {} | {} | {} | {} | {} | {} |", p.name, p.side, p.side, m.grid.rows(), m.grid.cols(),
-            p.free, m.grid.free_count(), p.obstacles, m.grid.obstacle_count(), m.start, reach);
+        let _ = writeln!(
+            s,
+            "| {} | {}x{} | {}x{} | {} | {} | {} | {} | {} | {} |",
+            p.name,
+            p.side,
+            p.side,
+            m.grid.rows(),
+            m.grid.cols(),
+            p.free,
+            m.grid.free_count(),
+            p.obstacles,
+            m.grid.obstacle_count(),
+            m.start,
+            reach
+        );
     }
-    let _ = writeln!(s, "\n### Table 2. Coverage performance summary (paper planner)\n");
-    let _ = writeln!(s, "| Map | Cells (paper) | Cells (ours) | Cells swept (ours) | Total path (paper) | Total path (ours) | A* transitions (paper) | A* transitions (ours) | Direct (ours) | Adjacent (ours) |");
+    let _ = writeln!(
+        s,
+        "\n### Table 2. Coverage performance summary (paper planner)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| Map | Cells (paper) | Cells (ours) | Cells swept (ours) | Total path (paper) | Total path (ours) | A* transitions (paper) | A* transitions (ours) | Direct (ours) | Adjacent (ours) |"
+    );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for m in maps {
         let p = &m.paper;
         if let Some(r) = m.of("paper") {
             let t = r.report.transitions;
-            let _ = writeln!(s, "| {} | {} | {} | {} | {:.1} | {:.2} | {} | {} | {} | {} |", p.name, p.cells, r.plan.segments.len(), r.report.cells,
-                p.total_path, r.report.total_path, p.astar, t.astar, t.direct, t.adjacent);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {:.1} | {:.2} | {} | {} | {} | {} |",
+                p.name,
+                p.cells,
+                r.plan.segments.len(),
+                r.report.cells,
+                p.total_path,
+                r.report.total_path,
+                p.astar,
+                t.astar,
+                t.direct,
+                t.adjacent
+            );
         }
     }
     let _ = writeln!(s, "\n### Table 3. Metric values (paper planner)\n");
-    let _ = writeln!(s, "Each metric: the paper's printed value / the paper's value recomputed from its own Tables 1-2 with its own Eq. 9-12 / ours.\n");
-    let _ = writeln!(s, "| Map | Coverage density % (Eq. 9): printed / recomputed / ours | A* transition rate % (Eq. 10): printed / recomputed / ours | Average cell length (Eq. 11): printed / recomputed / ours | Path efficiency (Eq. 12): printed / recomputed / ours |");
+    let _ = writeln!(
+        s,
+        "Each metric: the paper's printed value / the paper's value recomputed from its own Tables 1-2 with its own Eq. 9-12 / ours.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| Map | Coverage density % (Eq. 9): printed / recomputed / ours | A* transition rate % (Eq. 10): printed / recomputed / ours | Average cell length (Eq. 11): printed / recomputed / ours | Path efficiency (Eq. 12): printed / recomputed / ours |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for m in maps {
         let p = &m.paper;
         if let Some(r) = m.of("paper") {
             let (d, rate, e) = paper_recomputed(p);
             let o = &r.report;
-            let _ = writeln!(s, "| {} | {:.2} / {:.2} / {:.2} | {:.2} / {:.2} / {:.2} | {:.2} / n/a / {:.2} | {:.3} / {:.3} / {:.3} |", p.name,
-                p.density, d, o.coverage_density_pct, p.rate, rate, o.astar_transition_rate_pct, p.avg_cell, o.average_cell_length,
-                p.efficiency, e, o.path_efficiency);
+            let _ = writeln!(
+                s,
+                "| {} | {:.2} / {:.2} / {:.2} | {:.2} / {:.2} / {:.2} | {:.2} / n/a / {:.2} | {:.3} / {:.3} / {:.3} |",
+                p.name,
+                p.density,
+                d,
+                o.coverage_density_pct,
+                p.rate,
+                rate,
+                o.astar_transition_rate_pct,
+                p.avg_cell,
+                o.average_cell_length,
+                p.efficiency,
+                e,
+                o.path_efficiency
+            );
         }
     }
     let _ = writeln!(s, "\nHonest metrics beside them (ours, paper planner):\n");
-    let _ = writeln!(s, "| Map | Coverage of reachable free cells % | Lower bound (reachable - 1) | Length / lower bound | Revisits | Turns | Validator |");
+    let _ = writeln!(
+        s,
+        "| Map | Coverage of reachable free cells % | Lower bound (reachable - 1) | Length / lower bound | Revisits | Turns | Validator |"
+    );
     let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---|");
     for m in maps {
         if let Some(r) = m.of("paper") {
             let o = &r.report;
-            let _ = writeln!(s, "| {} | {:.2} | {} | {:.3} | {} | {} | {} |", m.paper.name, o.coverage_pct, o.lower_bound, o.length_over_lower_bound,
-                o.revisits, o.turns, if r.validation.is_valid() { "valid" } else { "INVALID" });
+            let _ = writeln!(
+                s,
+                "| {} | {:.2} | {} | {:.3} | {} | {} | {} |",
+                m.paper.name,
+                o.coverage_pct,
+                o.lower_bound,
+                o.length_over_lower_bound,
+                o.revisits,
+                o.turns,
+                if r.validation.is_valid() {
+                    "valid"
+                } else {
+                    "INVALID"
+                }
+            );
         }
     }
-    let _ = writeln!(s, "\n### Table 4. Method families, measured (the paper's Table 4 is qualitative; see below)\n");
-    let _ = writeln!(s, "| Method | Map | Coverage % | Total path | Length / LB | Turns | Time (median) | Collisions |");
+    let _ = writeln!(
+        s,
+        "\n### Table 4. Method families, measured (the paper's Table 4 is qualitative; see below)\n"
+    );
+    let _ = writeln!(
+        s,
+        "| Method | Map | Coverage % | Total path | Length / LB | Turns | Time (median) | Collisions |"
+    );
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|---:|");
     for (k, p) in boustro::planners().iter().enumerate() {
         for m in maps {
             let r = &m.results[k];
             let o = &r.report;
-            let _ = writeln!(s, "| {} | {} | {:.2} | {:.2} | {:.3} | {} | {} | {} |", p.name(), m.paper.name, o.coverage_pct, o.total_path,
-                o.length_over_lower_bound, o.turns, crate::fmt_time(r.time), o.collisions);
+            let _ = writeln!(
+                s,
+                "| {} | {} | {:.2} | {:.2} | {:.3} | {} | {} | {} |",
+                p.name(),
+                m.paper.name,
+                o.coverage_pct,
+                o.total_path,
+                o.length_over_lower_bound,
+                o.turns,
+                crate::fmt_time(r.time),
+                o.collisions
+            );
         }
     }
     let _ = writeln!(s, "\nThe paper's Table 4, as printed:\n");
-    let _ = writeln!(s, "| Method | Coverage rate (%) | Total path length | Computation time | Collision count |");
+    let _ = writeln!(
+        s,
+        "| Method | Coverage rate (%) | Total path length | Computation time | Collision count |"
+    );
     let _ = writeln!(s, "|---|---|---|---|---|");
     for (a, b, c, d, e) in PAPER_TABLE4 {
         let _ = writeln!(s, "| {a} | {b} | {c} | {d} | {e} |");
@@ -256,35 +456,111 @@ pub fn tables(maps: &[MapResult]) -> String {
 fn document(maps: &[MapResult], tables: &str) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# Reproducing the paper's experiments\n");
-    let _ = writeln!(s, "Generated by `cargo xtask reproduce-paper`; do not edit by hand (a test fails when this file is out of date, timings excepted).\n");
-    let _ = writeln!(s, "The paper publishes only the counts of its maps H1-H3, not the maps; ours are designed to match those counts exactly (see [maps.md](maps.md)), so cell-for-cell comparisons of path length are not possible. H1 and H2 start at the free cell nearest the lower-left corner, H3 at the one nearest the top-left corner, as the paper states. Connectivity is 8 (no corner cutting), the heuristic Euclidean.\n");
+    let _ = writeln!(
+        s,
+        "Generated by `cargo xtask reproduce-paper`; do not edit by hand (a test fails when this file is out of date, timings excepted).\n"
+    );
+    let _ = writeln!(
+        s,
+        "The paper publishes only the counts of its maps H1-H3, not the maps; ours are designed to match those counts exactly (see [maps.md](maps.md)), so cell-for-cell comparisons of path length are not possible. H1 and H2 start at the free cell nearest the lower-left corner, H3 at the one nearest the top-left corner, as the paper states. Connectivity is 8 (no corner cutting), the heuristic Euclidean.\n"
+    );
     s.push_str(tables);
     let _ = writeln!(s, "\n## Where the paper contradicts itself\n");
     for m in maps {
         let p = &m.paper;
         let (d, rate, e) = paper_recomputed(p);
-        let _ = writeln!(s, "- **{}**: Eq. 9 on Tables 1-2 gives {} / {} = {:.2} %, not the printed {:.2} %; Eq. 12 gives {:.3}, not {:.3}; Eq. 10 gives {} / ({} - 1) = {:.2} %, not {:.2} %.",
-            p.name, p.free, p.total_path, d, p.density, e, p.efficiency, p.astar, p.cells, rate, p.rate);
+        let _ = writeln!(
+            s,
+            "- **{}**: Eq. 9 on Tables 1-2 gives {} / {} = {:.2} %, not the printed {:.2} %; Eq. 12 gives {:.3}, not {:.3}; Eq. 10 gives {} / ({} - 1) = {:.2} %, not {:.2} %.",
+            p.name,
+            p.free,
+            p.total_path,
+            d,
+            p.density,
+            e,
+            p.efficiency,
+            p.astar,
+            p.cells,
+            rate,
+            p.rate
+        );
     }
-    let _ = writeln!(s, "- The printed A* rates match other transition counts than Table 2's: 33.33 % is 2 of 6 transitions for H1 (Table 2 says 4), and 25.00 % of H3's 76 transitions is 19 (Table 2 says 55).");
-    let _ = writeln!(s, "- Eq. 9 (coverage density) and Eq. 12 (path efficiency) are the same ratio, free grids / total path, once in percent; neither measures coverage. A value of 100 % means the path is exactly as long as the number of free grids, yet a walk through N cells is only N - 1 long, and H1's printed total path of 38.5 for 21 free grids is not 21.");
-    let _ = writeln!(s, "- Eq. 11 (average cell length) cannot be recomputed from the tables (the intra-cell distance is not published). Sweeping each row segment once costs (free grids - cells) units inside cells: for H1 that is 21 - 7 = 14, an average of 2.00, while the paper prints 4.67.");
-    let _ = writeln!(s, "- Figure 3's caption numbers H3's regions 1 to 74, Table 2 says 77 cells. Section 3.1 says the robot starts in the lower-left corner on every map, Figure 3 starts H3 in the top-left corner. Figure 1 marks the start with a blue square and the goal with a green circle, Figures 2-3 the other way round.");
-    let _ = writeln!(s, "- Table 4 gives ranges and words (\"Low\", \"Medium\") instead of measurements; we measure the same method families above.");
+    let _ = writeln!(
+        s,
+        "- The printed A* rates match other transition counts than Table 2's: 33.33 % is 2 of 6 transitions for H1 (Table 2 says 4), and 25.00 % of H3's 76 transitions is 19 (Table 2 says 55)."
+    );
+    let _ = writeln!(
+        s,
+        "- Eq. 9 (coverage density) and Eq. 12 (path efficiency) are the same ratio, free grids / total path, once in percent; neither measures coverage. A value of 100 % means the path is exactly as long as the number of free grids, yet a walk through N cells is only N - 1 long, and H1's printed total path of 38.5 for 21 free grids is not 21."
+    );
+    let _ = writeln!(
+        s,
+        "- Eq. 11 (average cell length) cannot be recomputed from the tables (the intra-cell distance is not published). Sweeping each row segment once costs (free grids - cells) units inside cells: for H1 that is 21 - 7 = 14, an average of 2.00, while the paper prints 4.67."
+    );
+    let _ = writeln!(
+        s,
+        "- Figure 3's caption numbers H3's regions 1 to 74, Table 2 says 77 cells. Section 3.1 says the robot starts in the lower-left corner on every map, Figure 3 starts H3 in the top-left corner. Figure 1 marks the start with a blue square and the goal with a green circle, Figures 2-3 the other way round."
+    );
+    let _ = writeln!(
+        s,
+        "- Table 4 gives ranges and words (\"Low\", \"Medium\") instead of measurements; we measure the same method families above."
+    );
     let _ = writeln!(s, "\n## Why our numbers differ\n");
-    if let (Some(h1), Some(h3)) = (maps.first().and_then(|m| m.of("paper")), maps.get(2).and_then(|m| m.of("paper"))) {
-        let ours: Vec<String> = maps.iter().filter_map(|m| m.of("paper")).map(|r| format!("{:.2}", r.report.total_path)).collect();
-        let theirs: Vec<String> = maps.iter().map(|m| format!("{:.1}", m.paper.total_path)).collect();
-        let _ = writeln!(s, "- **Total path** ({} for H1-H3, against the paper's {}): the maps differ (the paper's are unknown), and our walk counts every step exactly, 1 or sqrt(2). The paper's H1 path of {:.1} for 21 free grids would revisit about 17 cells; ours needs {:.2}.",
-            ours.join(", "), theirs.join(", "), PAPER[0].total_path, h1.report.total_path);
-        let _ = writeln!(s, "- **A* transitions** are fewer: a transition to an adjacent cell is one step and a free straight line is walked directly; A* is used only where both fail (Section 2.4 of the paper). Our H3 has {} A*, {} direct and {} adjacent transitions.", h3.report.transitions.astar, h3.report.transitions.direct, h3.report.transitions.adjacent);
-        let _ = writeln!(s, "- **Cells swept** can be fewer than cells: H3 has isolated pockets, and segments the start cannot reach are listed as unreachable, not covered ({} of {} swept). Eq. 10 and Eq. 11 use the cells swept.", h3.report.cells, h3.plan.segments.len());
+    if let (Some(h1), Some(h3)) = (
+        maps.first().and_then(|m| m.of("paper")),
+        maps.get(2).and_then(|m| m.of("paper")),
+    ) {
+        let ours: Vec<String> = maps
+            .iter()
+            .filter_map(|m| m.of("paper"))
+            .map(|r| format!("{:.2}", r.report.total_path))
+            .collect();
+        let theirs: Vec<String> = maps
+            .iter()
+            .map(|m| format!("{:.1}", m.paper.total_path))
+            .collect();
+        let _ = writeln!(
+            s,
+            "- **Total path** ({} for H1-H3, against the paper's {}): the maps differ (the paper's are unknown), and our walk counts every step exactly, 1 or sqrt(2). The paper's H1 path of {:.1} for 21 free grids would revisit about 17 cells; ours needs {:.2}.",
+            ours.join(", "),
+            theirs.join(", "),
+            PAPER[0].total_path,
+            h1.report.total_path
+        );
+        let _ = writeln!(
+            s,
+            "- **A* transitions** are fewer: a transition to an adjacent cell is one step and a free straight line is walked directly; A* is used only where both fail (Section 2.4 of the paper). Our H3 has {} A*, {} direct and {} adjacent transitions.",
+            h3.report.transitions.astar,
+            h3.report.transitions.direct,
+            h3.report.transitions.adjacent
+        );
+        let _ = writeln!(
+            s,
+            "- **Cells swept** can be fewer than cells: H3 has isolated pockets, and segments the start cannot reach are listed as unreachable, not covered ({} of {} swept). Eq. 10 and Eq. 11 use the cells swept.",
+            h3.report.cells,
+            h3.plan.segments.len()
+        );
     }
-    let _ = writeln!(s, "- **Coverage density / path efficiency** follow Eq. 9 and 12 exactly; with every reachable cell covered they are the free grids over the walked length, so below 100 % whenever any cell is revisited.");
-    let _ = writeln!(s, "- **Table 4**: the baselines that use straight-line transitions (boustrophedon, zigzag, TSP) cover every cell but cross obstacles; each transition that enters an obstacle or cuts a corner is one collision. A*-assisted and the paper planner never collide.");
+    let _ = writeln!(
+        s,
+        "- **Coverage density / path efficiency** follow Eq. 9 and 12 exactly; with every reachable cell covered they are the free grids over the walked length, so below 100 % whenever any cell is revisited."
+    );
+    let _ = writeln!(
+        s,
+        "- **Table 4**: the baselines that use straight-line transitions (boustrophedon, zigzag, TSP) cover every cell but cross obstacles; each transition that enters an obstacle or cuts a corner is one collision. A*-assisted and the paper planner never collide."
+    );
     let _ = writeln!(s, "\n## Figures\n");
     for (k, m) in maps.iter().enumerate() {
-        let _ = writeln!(s, "Figure {}: {} ({}x{}).\n\n![Figure {}](figures/{}.svg)\n", k + 1, m.paper.name, m.grid.rows(), m.grid.cols(), k + 1, m.paper.name.to_lowercase());
+        let _ = writeln!(
+            s,
+            "Figure {}: {} ({}x{}).\n\n![Figure {}](figures/{}.svg)\n",
+            k + 1,
+            m.paper.name,
+            m.grid.rows(),
+            m.grid.cols(),
+            k + 1,
+            m.paper.name.to_lowercase()
+        );
     }
     s
 }
@@ -313,7 +589,12 @@ impl Reproduction {
         for (path, text) in self.files(root) {
             let old = std::fs::read_to_string(&path).unwrap_or_default();
             if crate::mask_timings(&old) != crate::mask_timings(&text) {
-                stale.push(path.strip_prefix(root).unwrap_or(&path).display().to_string());
+                stale.push(
+                    path.strip_prefix(root)
+                        .unwrap_or(&path)
+                        .display()
+                        .to_string(),
+                );
             }
         }
         Ok(stale)

@@ -1,11 +1,14 @@
 //! The paper reproduction, snapshot-tested: `cargo test` fails when regeneration would
 //! change the tables, when the committed docs are stale, or when the thread count matters.
 
-use xtask::reproduce::{run_in, PAPER};
+use xtask::reproduce::{PAPER, run_in};
 use xtask::{mask_timings, repo_root};
 
 fn pool(n: usize) -> rayon::ThreadPool {
-    rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap()
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build()
+        .unwrap()
 }
 
 #[test]
@@ -18,16 +21,40 @@ fn tables_snapshot() {
 fn maps_match_the_papers_counts() {
     let repro = run_in(&repo_root(), &pool(2)).unwrap();
     for (m, p) in repro.maps.iter().zip(PAPER) {
-        assert_eq!((m.grid.rows(), m.grid.cols()), (p.side, p.side), "{}", p.name);
-        assert_eq!(m.grid.free_count() as u32, p.free, "{} free grids (Table 1)", p.name);
-        assert_eq!(m.grid.obstacle_count() as u32, p.obstacles, "{} obstacle grids (Table 1)", p.name);
+        assert_eq!(
+            (m.grid.rows(), m.grid.cols()),
+            (p.side, p.side),
+            "{}",
+            p.name
+        );
+        assert_eq!(
+            m.grid.free_count() as u32,
+            p.free,
+            "{} free grids (Table 1)",
+            p.name
+        );
+        assert_eq!(
+            m.grid.obstacle_count() as u32,
+            p.obstacles,
+            "{} obstacle grids (Table 1)",
+            p.name
+        );
         let paper = m.of("paper").unwrap();
-        assert_eq!(paper.plan.segments.len() as u32, p.cells, "{} cells (Table 2)", p.name);
+        assert_eq!(
+            paper.plan.segments.len() as u32,
+            p.cells,
+            "{} cells (Table 2)",
+            p.name
+        );
         for r in &m.results {
             assert_eq!(r.report.coverage_pct, 100.0, "{} {}", p.name, r.planner);
             assert!(r.validation.length_matches());
         }
-        assert!(paper.validation.is_valid(), "{}", paper.validation.summary());
+        assert!(
+            paper.validation.is_valid(),
+            "{}",
+            paper.validation.summary()
+        );
     }
 }
 
@@ -55,6 +82,9 @@ fn committed_reproduction_is_up_to_date() {
         if std::env::var_os("CI").is_none() {
             repro.write(&root).unwrap();
         }
-        panic!("{} out of date: run `cargo xtask reproduce-paper` and commit the result", stale.join(", "));
+        panic!(
+            "{} out of date: run `cargo xtask reproduce-paper` and commit the result",
+            stale.join(", ")
+        );
     }
 }

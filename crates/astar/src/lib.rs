@@ -79,6 +79,29 @@ impl Heuristic {
         }
     }
 
+    /// `f = g + h` as a float, for a `g` of `(straight, diagonal)` steps at `cell`.
+    ///
+    /// For the octile, Manhattan and zero heuristics `h` is itself a whole number of
+    /// straight and diagonal steps, so `f` is formed from the summed integer pair: equal
+    /// values of `f` (the plateaus of open areas) give bit-identical floats, and the
+    /// open list's tie-break on `g` takes effect. Since `sqrt(2)` is irrational, different
+    /// pairs never collide.
+    #[inline]
+    fn f_value(self, g: (u32, u32), cell: Cell, goal: Cell) -> f64 {
+        let dr = cell.row.abs_diff(goal.row) as u64;
+        let dc = cell.col.abs_diff(goal.col) as u64;
+        let (hs, hd) = match self {
+            Heuristic::Euclidean => {
+                let h = ((dr * dr + dc * dc) as f64).sqrt();
+                return g.0 as f64 + g.1 as f64 * std::f64::consts::SQRT_2 + h;
+            }
+            Heuristic::Octile => (dr.max(dc) - dr.min(dc), dr.min(dc)),
+            Heuristic::Manhattan => (dr + dc, 0),
+            Heuristic::Zero => (0, 0),
+        };
+        (g.0 as u64 + hs) as f64 + (g.1 as u64 + hd) as f64 * std::f64::consts::SQRT_2
+    }
+
     /// Parse `euclidean`, `octile`, `manhattan` or `zero` (also `dijkstra`).
     pub fn parse(text: &str) -> Option<Heuristic> {
         match text.to_ascii_lowercase().as_str() {
@@ -250,7 +273,7 @@ impl<'g> AStar<'g> {
         self.seen[start] = stamp;
         self.parent[start] = u32::MAX;
         self.heap.push(Open {
-            f: self.heuristic.estimate(from, to),
+            f: self.heuristic.f_value((0, 0), from, to),
             g: 0.0,
             index: start as u32,
         });
@@ -295,11 +318,10 @@ impl<'g> AStar<'g> {
                 self.seen[j] = stamp;
                 self.g[j] = ng;
                 self.parent[j] = index;
-                let gf = ng.0 as f64 + ng.1 as f64 * std::f64::consts::SQRT_2;
                 let cell = Cell::new(nr as u32, nc as u32);
                 self.heap.push(Open {
-                    f: gf + self.heuristic.estimate(cell, to),
-                    g: gf,
+                    f: self.heuristic.f_value(ng, cell, to),
+                    g: ng.0 as f64 + ng.1 as f64 * std::f64::consts::SQRT_2,
                     index: j as u32,
                 });
             }
