@@ -49,6 +49,16 @@ pub enum GridError {
         /// Words present.
         found: usize,
     },
+    /// The cells fit the limit, but memory for them could not be allocated.
+    #[error(
+        "cannot allocate memory for {rows} x {cols} cells (expected a map that fits in memory; lower the cell limit)"
+    )]
+    OutOfMemory {
+        /// Rows asked for.
+        rows: u64,
+        /// Columns asked for.
+        cols: u64,
+    },
     /// The postcard bytes could not be decoded.
     #[error("binary grid: {0}")]
     Binary(String),
@@ -154,21 +164,38 @@ impl Grid {
         }
     }
 
-    /// A grid of blocked cells, refusing more than `limit` cells before allocating.
+    /// A grid of blocked cells, refusing more than `limit` cells before allocating, and
+    /// returning [`GridError::OutOfMemory`] instead of aborting when the memory for a
+    /// grid within the limit cannot be had.
     ///
     /// ```
-    /// use boustro_grid::Grid;
+    /// use boustro_grid::{Grid, GridError};
     /// assert!(Grid::try_new(1_000_000_000, 1_000_000_000, Grid::DEFAULT_CELL_LIMIT).is_err());
     /// assert!(Grid::try_new(10, 10, 100).is_ok());
+    /// // within an unlimited limit, but 125 PB of bits: an error, not an abort
+    /// assert!(matches!(Grid::try_new(1_000_000_000, 1_000_000_000, u64::MAX),
+    ///     Err(GridError::OutOfMemory { .. })));
     /// ```
     pub fn try_new(rows: u64, cols: u64, limit: u64) -> Result<Self, GridError> {
-        let cells = rows.checked_mul(cols);
-        match cells {
-            Some(n) if n <= limit && rows <= u32::MAX as u64 && cols <= u32::MAX as u64 => {
-                Ok(Grid::new(rows as u32, cols as u32))
-            }
-            _ => Err(GridError::TooLarge { rows, cols, limit }),
-        }
+        let (Ok(r), Ok(c)) = (u32::try_from(rows), u32::try_from(cols)) else {
+            return Err(GridError::TooLarge { rows, cols, limit });
+        };
+        let cells = match rows.checked_mul(cols) {
+            Some(n) if n <= limit => n,
+            _ => return Err(GridError::TooLarge { rows, cols, limit }),
+        };
+        let words = usize::try_from(cells.div_ceil(64))
+            .map_err(|_| GridError::OutOfMemory { rows, cols })?;
+        let mut free = Vec::new();
+        free.try_reserve_exact(words)
+            .map_err(|_| GridError::OutOfMemory { rows, cols })?;
+        free.resize(words, 0);
+        Ok(Grid {
+            rows: r,
+            cols: c,
+            free,
+            free_count: 0,
+        })
     }
 
     /// A grid from rows of characters: `.` free, `#` blocked, one row per line.

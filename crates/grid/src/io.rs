@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// The file could not be read.
-    #[error("{path}: {source}")]
+    #[error("{path}: cannot read the file: {source} (expected a readable map file)")]
     Io {
         /// The file.
         path: PathBuf,
@@ -38,7 +38,7 @@ pub enum MapError {
     },
     /// The header asks for more cells than allowed.
     #[error(
-        "{path}: {rows} x {cols} cells exceeds the limit of {limit} cells (raise it with the cell limit option if this is intended)"
+        "{path}: {rows} x {cols} cells exceeds the limit of {limit} cells (expected at most {limit} cells; raise the cell limit if this is intended)"
     )]
     TooLarge {
         /// The file.
@@ -189,7 +189,10 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                     path,
                     n,
                     1,
-                    format!("expected `{key}`, found {:?}", line.trim()),
+                    format!(
+                        "unexpected header line {:?} (expected `{key}`)",
+                        line.trim()
+                    ),
                 ));
             }
             return Ok((n, words.collect::<Vec<_>>().join(" ")));
@@ -211,7 +214,7 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                 path,
                 n,
                 key.len() + 2,
-                format!("expected a whole number after `{key}`, found {value:?}"),
+                format!("{value:?} is not a whole number (expected the {key} after `{key}`)"),
             )
         })
     };
@@ -223,7 +226,7 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
             path,
             n,
             5,
-            format!("expected nothing after `map`, found {rest:?}"),
+            format!("unexpected {rest:?} after `map` (expected nothing)"),
         ));
     }
     let mut grid = Grid::try_new(height, width, opts.max_cells).map_err(|e| match e {
@@ -245,7 +248,7 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                 path,
                 n,
                 1,
-                format!("found more than the {height} map rows the header declares"),
+                format!("more map rows than the header declares (expected {height})"),
             ));
         }
         let mut col = 0u64;
@@ -269,7 +272,9 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                     path,
                     n,
                     i + 1,
-                    format!("row has more than the {width} columns the header declares"),
+                    format!(
+                        "row has more than {width} columns (expected {width} as the header declares)"
+                    ),
                 ));
             }
             if free {
@@ -282,7 +287,7 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
                 path,
                 n,
                 line.chars().count() + 1,
-                format!("row has {col} columns, expected {width} as the header declares"),
+                format!("row has {col} columns (expected {width} as the header declares)"),
             ));
         }
         row += 1;
@@ -292,7 +297,7 @@ pub fn parse_movingai(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid
             path,
             text.lines().count() + 1,
             1,
-            format!("found {row} map rows, expected {height} as the header declares"),
+            format!("found {row} map rows (expected {height} as the header declares)"),
         ));
     }
     Ok(grid)
@@ -340,7 +345,7 @@ pub fn parse_ascii(text: &str, path: &Path, opts: ReadOptions) -> Result<Grid, M
             path,
             line,
             found.min(expected) + 1,
-            format!("row has {found} columns, expected {expected} like the first row"),
+            format!("row has {found} columns (expected {expected} like the first row)"),
         ),
         GridError::BadChar {
             line,
@@ -393,10 +398,13 @@ mod tests {
         let e = p("type octile\nheight x\n").unwrap_err().to_string();
         assert_eq!(
             e,
-            "t.map:2:8: expected a whole number after `height`, found \"x\""
+            "t.map:2:8: \"x\" is not a whole number (expected the height after `height`)"
         );
         let e = p("type octile\nwidth 3\n").unwrap_err().to_string();
-        assert!(e.starts_with("t.map:2:1: expected `height`"), "{e}");
+        assert!(
+            e.starts_with("t.map:2:1: unexpected header line \"width 3\" (expected `height`)"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -404,25 +412,28 @@ mod tests {
         let e = p("type octile\nheight 2\nwidth 2\nmap\n..\n")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("found 1 map rows, expected 2"), "{e}");
+        assert!(e.contains("found 1 map rows (expected 2"), "{e}");
         let e = p("type octile\nheight 1\nwidth 2\nmap\n...\n")
             .unwrap_err()
             .to_string();
         assert_eq!(
             e,
-            "t.map:5:3: row has more than the 2 columns the header declares"
+            "t.map:5:3: row has more than 2 columns (expected 2 as the header declares)"
         );
         let e = p("type octile\nheight 1\nwidth 3\nmap\n..\n")
             .unwrap_err()
             .to_string();
         assert_eq!(
             e,
-            "t.map:5:3: row has 2 columns, expected 3 as the header declares"
+            "t.map:5:3: row has 2 columns (expected 3 as the header declares)"
         );
         let e = p("type octile\nheight 1\nwidth 2\nmap\n..\n..\n")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("more than the 1 map rows"), "{e}");
+        assert!(
+            e.contains("more map rows than the header declares (expected 1)"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
     /// A file could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: cannot read the file: {source} (expected a readable map file)", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -17,7 +17,11 @@ pub enum LoadError {
         source: std::io::Error,
     },
     /// The image a ROS YAML names could not be read.
-    #[error("{}: cannot read the image {} named by `image:` ({source})", yaml.display(), image.display())]
+    #[error(
+        "{}: cannot read the image {} named by `image:`: {source} (expected an image file at that path, relative to the YAML's folder)",
+        yaml.display(),
+        image.display()
+    )]
     MissingImage {
         /// The YAML file.
         yaml: PathBuf,
@@ -59,7 +63,7 @@ pub enum LoadError {
     },
     /// The map has more cells than allowed; refused before decoding.
     #[error(
-        "{}: {cols} x {rows} pixels ({rows} rows) exceeds the limit of {limit} cells (raise the cell limit if this is intended)",
+        "{}: {cols} x {rows} pixels ({rows} rows) exceeds the limit of {limit} cells (expected at most {limit} cells; raise the cell limit if this is intended)",
         path.display()
     )]
     TooLarge {

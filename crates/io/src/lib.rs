@@ -72,7 +72,10 @@ pub mod ros;
 mod start;
 
 pub use error::LoadError;
-pub use load::{CellCounts, Format, LoadOptions, LoadedMap, UnknownCells, load};
+pub use load::{
+    CellCounts, Format, LoadOptions, LoadedMap, UnknownCells, load, load_image_from_bytes,
+    load_ros_from_bytes,
+};
 pub use meta::MapMeta;
 pub use reduce::{PartialCells, ReduceOptions, Reduced, reduce};
 pub use start::start_in_largest_area;

@@ -1,10 +1,10 @@
 //! Choosing a reader and turning pixels into a [`Grid`].
 
-use crate::raster::{Raster, read_raster};
+use crate::raster::{Raster, decode_raster, read_raster};
 use crate::ros::{Occupancy, RosMapInfo, parse_ros_yaml};
 use crate::{LoadError, MapMeta};
 use boustro_grid::io::{MapError, ReadOptions, parse_ascii, parse_movingai};
-use boustro_grid::{Cell, Grid};
+use boustro_grid::{Cell, Grid, GridError};
 use std::path::Path;
 
 /// The map formats [`load`] reads.
@@ -250,13 +250,17 @@ fn sniff(path: &Path) -> Result<Format, LoadError> {
 }
 
 fn grid_for(raster: &Raster, opts: &LoadOptions, path: &Path) -> Result<Grid, LoadError> {
-    Grid::try_new(raster.height as u64, raster.width as u64, opts.max_cells).map_err(|_| {
-        LoadError::TooLarge {
+    Grid::try_new(raster.height as u64, raster.width as u64, opts.max_cells).map_err(|e| match e {
+        GridError::TooLarge { .. } => LoadError::TooLarge {
             path: path.to_path_buf(),
             rows: raster.height as u64,
             cols: raster.width as u64,
             limit: opts.max_cells,
-        }
+        },
+        other => LoadError::Image {
+            path: path.to_path_buf(),
+            message: other.to_string(),
+        },
     })
 }
 
@@ -338,19 +342,16 @@ fn load_ros(path: &Path, opts: &LoadOptions) -> Result<LoadedMap, LoadError> {
         });
     }
     let bytes = read_text_bytes(path)?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| LoadError::Yaml {
-        path: path.to_path_buf(),
-        line: Some(
-            bytes
-                .get(..e.valid_up_to())
-                .unwrap_or_default()
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count() as u64
-                + 1,
-        ),
-        column: None,
-        message: "the file is not UTF-8 text (expected a ROS map_server YAML)".into(),
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let before = bytes.get(..e.valid_up_to()).unwrap_or_default();
+        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        LoadError::Yaml {
+            path: path.to_path_buf(),
+            line: Some(line as u64),
+            column: Some(column as u64),
+            message: "the file is not UTF-8 text (expected a ROS map_server YAML)".into(),
+        }
     })?;
     let info = parse_ros_yaml(text, path)?;
     let raster = match read_raster(&info.image, opts.max_cells) {
@@ -363,7 +364,63 @@ fn load_ros(path: &Path, opts: &LoadOptions) -> Result<LoadedMap, LoadError> {
         }
         other => other?,
     };
-    let mut grid = grid_for(&raster, opts, &info.image)?;
+    ros_map(info, &raster, opts)
+}
+
+/// A ROS map from the text of its YAML and the bytes of its image, without touching the
+/// file system: what [`load`] does for a `.yaml` once both files are read. `yaml_path`
+/// names the YAML in errors (and the image, resolved against its folder).
+///
+/// ```
+/// use boustro_io::{load_ros_from_bytes, LoadOptions};
+/// use std::path::Path;
+/// let yaml = "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\nnegate: 0\n\
+///     occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+/// let map = load_ros_from_bytes(yaml, Path::new("m.yaml"), b"P2\n2 1\n255\n254 0\n",
+///     &LoadOptions::default()).unwrap();
+/// assert_eq!(map.grid.to_ascii(), ".#\n");
+/// ```
+pub fn load_ros_from_bytes(
+    yaml: &str,
+    yaml_path: &Path,
+    image: &[u8],
+    opts: &LoadOptions,
+) -> Result<LoadedMap, LoadError> {
+    let info = parse_ros_yaml(yaml, yaml_path)?;
+    let raster = decode_raster(image, &info.image, opts.max_cells)?;
+    ros_map(info, &raster, opts)
+}
+
+/// A plain PNG or PGM image from its bytes, as [`load`] reads an image file; `path`
+/// names it in errors.
+///
+/// ```
+/// use boustro_io::{load_image_from_bytes, LoadOptions};
+/// use std::path::Path;
+/// let map = load_image_from_bytes(b"P2\n3 1\n255\n255 0 255\n", Path::new("m.pgm"),
+///     &LoadOptions::default()).unwrap();
+/// assert_eq!(map.grid.to_ascii(), ".#.\n");
+/// assert!(load_image_from_bytes(b"P5\n3 1\n255\n", Path::new("t.pgm"),
+///     &LoadOptions::default()).is_err());
+/// ```
+pub fn load_image_from_bytes(
+    bytes: &[u8],
+    path: &Path,
+    opts: &LoadOptions,
+) -> Result<LoadedMap, LoadError> {
+    let raster = decode_raster(bytes, path, opts.max_cells)?;
+    let (grid, counts) = image_grid(&raster, opts, path)?;
+    Ok(LoadedMap {
+        grid,
+        meta: None,
+        format: Format::Image,
+        counts,
+        ros: None,
+    })
+}
+
+fn ros_map(info: RosMapInfo, raster: &Raster, opts: &LoadOptions) -> Result<LoadedMap, LoadError> {
+    let mut grid = grid_for(raster, opts, &info.image)?;
     let classes = raster
         .pixels()
         .map(|(colour, alpha)| info.classify(info.pixel_mean(colour, alpha), alpha));

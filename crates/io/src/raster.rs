@@ -75,9 +75,20 @@ pub(crate) fn decode_raster(
             )),
         }
     };
-    let (width, height) = reader()?
+    // no decoder limits for the header: the cell limit below is the one that decides
+    let mut header = reader()?;
+    header.no_limits();
+    let (width, height) = header
         .into_dimensions()
-        .map_err(|e| image_err(path, format!("bad image header: {}", one_line(&e))))?;
+        .map_err(|e| {
+            image_err(
+                path,
+                format!(
+                    "bad image header: {} (expected a PNG header or a netpbm header: magic, width, height, maxval)",
+                    one_line(&e)
+                ),
+            )
+        })?;
     let cells = width as u64 * height as u64;
     if cells > max_cells {
         return Err(LoadError::TooLarge {
@@ -93,6 +104,22 @@ pub(crate) fn decode_raster(
             "the image has no pixels (expected width and height of at least 1)",
         ));
     }
+    let format = reader()?.format();
+    if format == Some(ImageFormat::Pnm) {
+        check_pnm_size(bytes, width, height, path)?;
+    }
+    // The decoder allocates the whole pixel buffer before reading a pixel, and aborts the
+    // process if that fails: ask for the memory first, so a header that claims more than
+    // the machine has is an error.
+    let most_bytes = usize::try_from(cells.saturating_mul(8)).unwrap_or(usize::MAX);
+    if Vec::<u8>::new().try_reserve_exact(most_bytes).is_err() {
+        return Err(image_err(
+            path,
+            format!(
+                "cannot allocate memory for {width} x {height} pixels (expected an image that fits in memory; lower the cell limit)"
+            ),
+        ));
+    }
     let mut r = reader()?;
     let mut limits = Limits::default();
     limits.max_image_width = Some(width);
@@ -104,7 +131,7 @@ pub(crate) fn decode_raster(
         image_err(
             path,
             format!(
-                "cannot decode the image (truncated or corrupt?): {}",
+                "cannot decode the image ({width} x {height} pixels): {} (expected complete pixel data; is the file truncated or corrupt?)",
                 one_line(&e)
             ),
         )
@@ -123,6 +150,39 @@ pub(crate) fn decode_raster(
         has_alpha,
         data,
     })
+}
+
+/// Netpbm checks the decoder does not make: its size arithmetic is 32-bit (it overflows
+/// past 2^32 bytes of samples), and a file shorter than its pixels is truncated. Every
+/// pixel takes at least one byte (one ASCII digit, or one binary sample), except in the
+/// binary bitmap P4, which packs a row into `ceil(width / 8)` bytes.
+fn check_pnm_size(bytes: &[u8], width: u32, height: u32, path: &Path) -> Result<(), LoadError> {
+    let pixels = width as u64 * height as u64;
+    // up to 4 samples (PAM RGBA) of up to 2 bytes each
+    if pixels.saturating_mul(8) > u32::MAX as u64 {
+        return Err(image_err(
+            path,
+            format!(
+                "{width} x {height} pixels is too large for a netpbm image (expected at most {} pixels)",
+                u32::MAX / 8
+            ),
+        ));
+    }
+    let least = if bytes.get(..2) == Some(b"P4") {
+        (width as u64).div_ceil(8) * height as u64
+    } else {
+        pixels
+    };
+    if (bytes.len() as u64) < least {
+        return Err(image_err(
+            path,
+            format!(
+                "cannot decode the image ({width} x {height} pixels): the file has {} bytes (expected at least {least} bytes of pixel data; is it truncated?)",
+                bytes.len()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn one_line(e: &dyn std::fmt::Display) -> String {

@@ -136,7 +136,7 @@ pub fn parse_ros_yaml(text: &str, path: &Path) -> Result<RosMapInfo, LoadError> 
             line: loc.map(|l| l.line()).filter(|&l| l > 0),
             column: loc.map(|l| l.column()).filter(|&c| c > 0),
             message: format!(
-                "{message} (expected a ROS map_server YAML mapping of image, resolution, origin, negate, occupied_thresh, free_thresh)"
+                "invalid map YAML: {message} (expected a ROS map_server YAML mapping of image, resolution, origin, negate, occupied_thresh, free_thresh)"
             ),
         }
     })?;
