@@ -35,7 +35,9 @@ impl Default for PlanOptions {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum PlanError {
     /// The start is outside the map.
-    #[error("start {start} is outside the {rows} x {cols} map (rows 0..{rows}, columns 0..{cols})")]
+    #[error(
+        "start {start} is outside the {rows} x {cols} map (expected a row below {rows} and a column below {cols})"
+    )]
     StartOutside {
         /// The start asked for.
         start: Cell,
@@ -45,16 +47,16 @@ pub enum PlanError {
         cols: u32,
     },
     /// The start is an obstacle.
-    #[error("start {start} is an obstacle (choose a free cell)")]
+    #[error("start {start} is an obstacle (expected a free cell)")]
     StartBlocked {
         /// The start asked for.
         start: Cell,
     },
     /// The map has no free cell at all.
-    #[error("the map has no free cell to cover")]
+    #[error("the map has no free cell to cover (expected at least one free cell)")]
     NoFreeCell,
     /// No planner of this name.
-    #[error("unknown planner {name:?} (known: {known})")]
+    #[error("unknown planner {name:?} (expected one of: {known})")]
     UnknownPlanner {
         /// The name asked for.
         name: String,

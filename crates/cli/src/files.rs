@@ -12,20 +12,25 @@ pub fn check_writable(path: &Path) -> Result<()> {
         .unwrap_or(Path::new("."));
     if !dir.is_dir() {
         bail!(
-            "cannot write {}: directory {} does not exist",
+            "{}: cannot write: directory {} does not exist (expected an existing directory)",
             path.display(),
             dir.display()
         );
     }
     if path.is_dir() {
-        bail!("cannot write {}: it is a directory", path.display());
+        bail!(
+            "{}: cannot write: it is a directory (expected a file name)",
+            path.display()
+        );
     }
     Ok(())
 }
 
-/// Write `bytes` to `path` atomically: into a temporary file in the same directory,
-/// flushed to disk, then renamed over `path`. A failed or interrupted run leaves any
-/// earlier file untouched.
+/// Write `bytes` to `path` atomically: into a new temporary file in the same directory
+/// (so the rename cannot cross file systems), flushed to disk, then renamed over `path`,
+/// and the directory flushed. A failed run removes its temporary file and leaves any
+/// earlier file untouched; a run killed mid-write leaves at most a `.NAME.tmp-PID-N` file
+/// beside it, never a half-written `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     check_writable(path)?;
     let dir = path
@@ -36,20 +41,112 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    // a fresh name: never truncate a file that happens to have the temporary's name
+    let mut attempt = 0u32;
+    let (tmp, mut f) = loop {
+        let tmp = dir.join(format!(".{name}.tmp-{}-{attempt}", std::process::id()));
+        match std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Ok(f) => break (tmp, f),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
+                attempt += 1;
+            }
+            Err(e) => {
+                return Err(e).with_context(|| {
+                    format!(
+                        "{}: cannot create a temporary file in {} (expected a writable directory)",
+                        path.display(),
+                        dir.display()
+                    )
+                });
+            }
+        }
+    };
     let result = (|| -> Result<()> {
-        let mut f = std::fs::File::create(&tmp)
-            .with_context(|| format!("cannot create {}", tmp.display()))?;
         f.write_all(bytes)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.sync_all()
-            .with_context(|| format!("cannot flush {}", tmp.display()))?;
-        std::fs::rename(&tmp, path)
-            .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
+            .and_then(|()| f.sync_all())
+            .with_context(|| {
+                format!(
+                    "{}: cannot write {} (expected free disk space)",
+                    path.display(),
+                    tmp.display()
+                )
+            })?;
+        drop(f);
+        std::fs::rename(&tmp, path).with_context(|| {
+            format!(
+                "{}: cannot rename {} to it (expected a replaceable file)",
+                path.display(),
+                tmp.display()
+            )
+        })?;
+        // make the rename itself durable; not every platform can open a directory
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
         Ok(())
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tempdir(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("boustro-files-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn replaces_the_file_and_leaves_no_temporary() {
+        let d = tempdir("replace");
+        let p = d.join("out.json");
+        std::fs::write(&p, "old").unwrap();
+        write_atomic(&p, b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "new");
+        assert_eq!(names(&d), ["out.json"]);
+    }
+
+    #[test]
+    fn a_stray_file_with_the_temporary_name_is_not_touched() {
+        let d = tempdir("stray");
+        let stray = d.join(format!(".out.json.tmp-{}-0", std::process::id()));
+        std::fs::write(&stray, "someone else's").unwrap();
+        write_atomic(&d.join("out.json"), b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&stray).unwrap(), "someone else's");
+        assert_eq!(std::fs::read_to_string(d.join("out.json")).unwrap(), "new");
+        assert_eq!(names(&d).len(), 2);
+    }
+
+    #[test]
+    fn a_failed_write_keeps_the_old_file_and_removes_the_temporary() {
+        let d = tempdir("fail");
+        // the target is a non-empty directory: refused before anything is written
+        std::fs::create_dir_all(d.join("out.svg/inside")).unwrap();
+        let e = write_atomic(&d.join("out.svg"), b"new").unwrap_err();
+        assert!(format!("{e:#}").contains("it is a directory"), "{e:#}");
+        assert!(d.join("out.svg/inside").is_dir());
+        assert_eq!(names(&d), ["out.svg"]);
+        // the directory is missing
+        let e = write_atomic(&d.join("nope/out.svg"), b"new").unwrap_err();
+        assert!(format!("{e:#}").contains("does not exist"), "{e:#}");
+    }
 }

@@ -54,6 +54,9 @@ enum Command {
         /// Map file(s).
         #[arg(required = true)]
         maps: Vec<PathBuf>,
+        /// Largest map accepted, in cells.
+        #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
+        max_cells: u64,
     },
     /// List the planners.
     Planners,
@@ -149,30 +152,74 @@ struct RouteArgs {
     /// Write the path as JSON.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Largest map accepted, in cells.
+    #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
+    max_cells: u64,
 }
 
 fn parse_cell(text: &str) -> Result<Cell, String> {
     Cell::parse(text).ok_or_else(|| {
-        format!("expected ROW,COL with whole numbers (for example 4,0), found {text:?}")
+        format!("{text:?} is not a cell (expected ROW,COL with whole numbers, for example 4,0)")
     })
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help, --version, and help shown for a missing subcommand: clap's own output
+        Err(e)
+            if !e.use_stderr()
+                || e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand =>
+        {
+            e.exit()
+        }
+        Err(e) => {
+            eprintln!("boustro: {}", clap_one_line(&e));
+            return ExitCode::from(2);
+        }
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("boustro: error: {e:#}");
+            eprintln!("boustro: error: {}", one_line(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// An error and its causes on one line, leaving out a cause whose text the message
+/// already contains (many errors print their source themselves).
+fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if msg.contains(&text) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&text);
+    }
+    msg.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A command-line usage error on one line: clap's message without the usage block.
+fn clap_one_line(e: &clap::Error) -> String {
+    let text = e.render().to_string();
+    let msg: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .flat_map(str::split_whitespace)
+        .collect();
+    format!("{} (see boustro --help)", msg.join(" "))
 }
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Plan(args) => cmd_plan(*args),
         Command::Route(args) => cmd_route(args),
-        Command::Stats { maps } => cmd_stats(&maps),
+        Command::Stats { maps, max_cells } => cmd_stats(&maps, max_cells),
         Command::Planners => {
             for p in boustro::planners() {
                 println!("{:<16} {}", p.name(), p.description());
@@ -198,7 +245,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     if boustro::planner(&args.planner).is_none() {
         let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
         bail!(
-            "unknown planner {:?} (known: {})",
+            "unknown planner {:?} (expected one of: {})",
             args.planner,
             known.join(", ")
         );
@@ -226,9 +273,19 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         let start = match args.start {
             Some(s) => s,
             None if prepared.is_robot_map() => boustro::robot::start_in_largest_area(grid)
-                .with_context(|| format!("{}: the planned grid has no free cell", map.display()))?,
+                .with_context(|| {
+                    format!(
+                        "{}: the planned grid has no free cell (expected at least one free cell to cover)",
+                        map.display()
+                    )
+                })?,
             None => default_start(grid)
-                .with_context(|| format!("{}: the map has no free cell", map.display()))?,
+                .with_context(|| {
+                    format!(
+                        "{}: the map has no free cell (expected at least one free cell to cover)",
+                        map.display()
+                    )
+                })?,
         };
         let plan = boustro::plan(grid, start, &args.planner, &opts)
             .with_context(|| map.display().to_string())?;
@@ -378,7 +435,25 @@ fn cmd_route(args: RouteArgs) -> Result<()> {
     if let Some(out) = &args.json {
         files::check_writable(out)?;
     }
-    let grid = load(&args.map, Grid::DEFAULT_CELL_LIMIT)?;
+    let grid = load(&args.map, args.max_cells)?;
+    for (flag, cell) in [("--from", args.from), ("--to", args.to)] {
+        if !grid.contains(cell) {
+            bail!(
+                "{}: {flag} {cell} is outside the {} x {} map (expected a row below {} and a column below {})",
+                args.map.display(),
+                grid.rows(),
+                grid.cols(),
+                grid.rows(),
+                grid.cols()
+            );
+        }
+        if !grid.is_free(cell) {
+            bail!(
+                "{}: {flag} {cell} is an obstacle (expected a free cell)",
+                args.map.display()
+            );
+        }
+    }
     let mut search =
         AStar::new(&grid, args.connectivity.into()).with_heuristic(args.heuristic.into());
     let route = search
@@ -386,7 +461,7 @@ fn cmd_route(args: RouteArgs) -> Result<()> {
         .with_context(|| args.map.display().to_string())?;
     let Some(route) = route else {
         bail!(
-            "{}: no path from {} to {} (they are in different connected components)",
+            "{}: no path from {} to {} (expected two cells of one connected free area; they are in different components)",
             args.map.display(),
             args.from,
             args.to
@@ -407,9 +482,9 @@ fn cmd_route(args: RouteArgs) -> Result<()> {
     Ok(())
 }
 
-fn cmd_stats(maps: &[PathBuf]) -> Result<()> {
+fn cmd_stats(maps: &[PathBuf], max_cells: u64) -> Result<()> {
     for map in maps {
-        let grid = load(map, Grid::DEFAULT_CELL_LIMIT)?;
+        let grid = load(map, max_cells)?;
         let segments = boustro::decompose::decompose(&grid);
         let comps = Components::new(&grid);
         let largest = comps.sizes().iter().max().copied().unwrap_or(0);

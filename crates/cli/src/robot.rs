@@ -4,14 +4,15 @@
 use crate::files;
 use anyhow::{Result, bail};
 use boustro::Grid;
+use boustro::grid::io::MapError;
 use boustro::grid::io::to_movingai;
 use boustro::output::{
     PngOptions, WaypointMode, path_geojson, plan_png, ros_path_yaml, waypoints, waypoints_csv,
 };
 use boustro::robot::reduce::{inflate_cells_for, tool_cells_for};
 use boustro::robot::{
-    Format, LoadOptions, LoadedMap, MapMeta, PartialCells, ReduceOptions, Reduced, UnknownCells,
-    load, reduce,
+    Format, LoadError, LoadOptions, LoadedMap, MapMeta, PartialCells, ReduceOptions, Reduced,
+    UnknownCells, load, reduce,
 };
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
@@ -203,13 +204,40 @@ pub fn load_grid(path: &Path, max_cells: u64) -> Result<Grid> {
         max_cells,
         ..LoadOptions::default()
     };
-    Ok(load(path, &opts)?.grid)
+    Ok(load(path, &opts).map_err(load_error)?.grid)
+}
+
+/// A reader error as the command line reports it: a map refused for its size names the
+/// option that raises the limit.
+fn load_error(e: LoadError) -> anyhow::Error {
+    let size = match &e {
+        LoadError::TooLarge {
+            path,
+            rows,
+            cols,
+            limit,
+        }
+        | LoadError::Map(MapError::TooLarge {
+            path,
+            rows,
+            cols,
+            limit,
+        }) => Some((path, rows, cols, limit)),
+        _ => None,
+    };
+    match size {
+        Some((path, rows, cols, limit)) => anyhow::anyhow!(
+            "{}: {rows} rows x {cols} columns exceeds --max-cells {limit} (expected at most {limit} cells; raise --max-cells if this map is intended)",
+            path.display()
+        ),
+        None => e.into(),
+    }
 }
 
 /// Read `path` and reduce it as the options ask, checking every option against the map
 /// before any planning.
 pub fn prepare(path: &Path, args: &RobotArgs, max_cells: u64) -> Result<Prepared> {
-    let fine = load(path, &args.load_options(max_cells))?;
+    let fine = load(path, &args.load_options(max_cells)).map_err(load_error)?;
     if fine.format == Format::Ros {
         if args.resolution.is_some() {
             bail!(

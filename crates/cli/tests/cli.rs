@@ -245,3 +245,94 @@ fn failed_run_keeps_an_earlier_output_file() {
         .collect();
     assert!(leftovers.is_empty());
 }
+
+/// Names in `dir` that look like a temporary file of `files::write_atomic`.
+fn temporaries(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect()
+}
+
+#[test]
+fn failed_runs_keep_every_earlier_output_file() {
+    let dir = tempdir("keep-all");
+    let outputs = [
+        ("--json", "plan.json"),
+        ("--svg", "plan.svg"),
+        ("--png", "plan.png"),
+        ("--csv", "plan.csv"),
+        ("--ros-path", "path.yaml"),
+        ("--geojson", "plan.geojson"),
+        ("--export-grid", "planned.map"),
+    ];
+    let mut args: Vec<String> = ["plan", "maps/h2.map", "--resolution", "0.1"]
+        .map(String::from)
+        .to_vec();
+    for (flag, name) in outputs {
+        args.push(flag.into());
+        args.push(dir.join(name).to_string_lossy().into_owned());
+    }
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = args.iter().map(String::as_str).collect();
+        a.extend(extra);
+        boustro(&a)
+    };
+    // 1. a good run writes every output, completely, and leaves no temporary behind
+    let o = run(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    let first: Vec<Vec<u8>> = outputs
+        .iter()
+        .map(|(_, n)| std::fs::read(dir.join(n)).unwrap())
+        .collect();
+    assert!(first.iter().all(|b| !b.is_empty()));
+    assert!(first[1].ends_with(b"</svg>\n") || first[1].ends_with(b"</svg>"));
+    assert!(first[2].starts_with(b"\x89PNG"));
+    // 2. runs that fail (a start outside the map, a bad planner, a bad option, a map that does not parse)
+    //    touch none of them
+    let bad_map = dir.join("bad.map");
+    std::fs::write(&bad_map, "type octile\nheight 1\nwidth 1\nmap\nx\n").unwrap();
+    for extra in [
+        &["--start", "99,99"][..],
+        &["--planner", "nope"],
+        &["--tool-cells", "0"],
+    ] {
+        let o = run(extra);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {}", stderr(&o));
+    }
+    let mut a: Vec<String> = args.clone();
+    a[1] = bad_map.to_string_lossy().into_owned();
+    let o = boustro(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    for ((_, name), before) in outputs.iter().zip(&first) {
+        assert_eq!(
+            &std::fs::read(dir.join(name)).unwrap(),
+            before,
+            "{name} changed"
+        );
+    }
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+}
+
+#[test]
+fn failed_route_keeps_an_earlier_output_file() {
+    let dir = tempdir("keep-route");
+    let json = dir.join("route.json");
+    std::fs::write(&json, "precious").unwrap();
+    let o = boustro(&[
+        "route",
+        "maps/h1.map",
+        "--from",
+        "4,0",
+        "--to",
+        "1,1",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&json).unwrap(), "precious");
+    assert!(temporaries(&dir).is_empty());
+}

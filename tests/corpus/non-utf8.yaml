@@ -1,0 +1,2 @@
+image: comments.pgm
+resolution: 0.1ÿ
