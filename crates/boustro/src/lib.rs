@@ -36,6 +36,11 @@
 //! assert!(v.is_valid(), "{}", v.summary());
 //! ```
 #![deny(missing_docs)]
+// no panics on user input: library code returns errors (see docs/testing.md)
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod generate;
 pub mod output;

@@ -135,8 +135,8 @@ impl Plan {
                 LegKind::Transition { kind } => {
                     let cells = self.path.leg_cells(leg);
                     Some(TransitionRecord {
-                        from: cells[0],
-                        to: cells[cells.len() - 1],
+                        from: *cells.first()?,
+                        to: *cells.last()?,
                         kind,
                         length: cells.windows(2).map(|w| w[0].euclidean(w[1])).sum(),
                     })

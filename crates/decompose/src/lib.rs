@@ -24,6 +24,11 @@
 //! ]);
 //! ```
 #![deny(missing_docs)]
+// no panics on user input: library code returns errors (see docs/testing.md)
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 use boustro_grid::{Cell, Grid};
 use serde::{Deserialize, Serialize};

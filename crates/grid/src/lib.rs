@@ -35,6 +35,11 @@
 //! assert!(grid.can_step(Cell::new(0, 0), Cell::new(0, 1), Connectivity::Four));
 //! ```
 #![deny(missing_docs)]
+// no panics on user input: library code returns errors (see docs/testing.md)
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod cell;
 pub mod components;

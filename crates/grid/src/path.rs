@@ -70,9 +70,9 @@ pub struct Leg {
 }
 
 impl Leg {
-    /// Number of steps in the leg.
+    /// Number of steps in the leg (0 for a malformed leg that ends before it starts).
     pub fn steps(&self) -> usize {
-        self.last - self.first
+        self.last.saturating_sub(self.first)
     }
 }
 
@@ -116,20 +116,34 @@ impl CoveragePath {
     /// Append a leg. `cells` must start where the walk ends now (that first cell is not
     /// repeated) and may be just that one cell, for a leg of no steps.
     pub fn push_leg(&mut self, kind: LegKind, cells: &[Cell]) {
-        let first = self.cells.len() - 1;
+        // a deserialised walk may have no cells at all: it stands at its start
+        if self.cells.is_empty() {
+            self.cells.push(self.start);
+        }
+        let first = self.cells.len().saturating_sub(1);
         let skip = usize::from(cells.first() == Some(&self.end()));
         self.cells
             .extend_from_slice(&cells[skip.min(cells.len())..]);
         self.legs.push(Leg {
             kind,
             first,
-            last: self.cells.len() - 1,
+            last: self.cells.len().saturating_sub(1),
         });
     }
 
-    /// The cells of a leg.
+    /// The cells of a leg; empty for a leg outside the walk (a malformed path read from
+    /// JSON or made by a buggy planner), never a panic.
+    ///
+    /// ```
+    /// use boustro_grid::{path::{CoveragePath, Leg, LegKind}, Cell, Connectivity};
+    /// let mut p = CoveragePath::new(Cell::new(0, 0), Connectivity::Eight);
+    /// p.push_leg(LegKind::Sweep { segment: 1 }, &[Cell::new(0, 0), Cell::new(0, 1)]);
+    /// assert_eq!(p.leg_cells(&p.legs[0]).len(), 2);
+    /// let bad = Leg { kind: LegKind::Sweep { segment: 2 }, first: 5, last: 9 };
+    /// assert!(p.leg_cells(&bad).is_empty());
+    /// ```
     pub fn leg_cells(&self, leg: &Leg) -> &[Cell] {
-        &self.cells[leg.first..=leg.last]
+        self.cells.get(leg.first..=leg.last).unwrap_or_default()
     }
 
     /// The exact length of the walk, counting each step as straight (1) or diagonal
@@ -151,4 +165,32 @@ pub fn walk_length(cells: &[Cell]) -> Length {
         );
     }
     len
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_walk_without_cells_takes_legs_without_panicking() {
+        // `CoveragePath` is Deserialize: its cells can arrive empty
+        let mut p = CoveragePath {
+            start: Cell::new(0, 0),
+            connectivity: Connectivity::Four,
+            cells: Vec::new(),
+            legs: Vec::new(),
+        };
+        p.push_leg(
+            LegKind::Sweep { segment: 1 },
+            &[Cell::new(0, 0), Cell::new(0, 1)],
+        );
+        assert_eq!(p.cells, [Cell::new(0, 0), Cell::new(0, 1)]);
+        let bad = Leg {
+            kind: LegKind::Sweep { segment: 1 },
+            first: 3,
+            last: 1,
+        };
+        assert_eq!(bad.steps(), 0);
+        assert!(p.leg_cells(&bad).is_empty());
+    }
 }

@@ -62,6 +62,11 @@
 //! assert_eq!(coarse.uncoverable, 3);
 //! ```
 #![deny(missing_docs)]
+// no panics on user input: library code returns errors (see docs/testing.md)
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod error;
 mod load;

@@ -33,6 +33,11 @@
 //! assert_eq!(r.length_over_lower_bound, 1.0);
 //! ```
 #![deny(missing_docs)]
+// no panics on user input: library code returns errors (see docs/testing.md)
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
@@ -129,7 +134,10 @@ impl Validation {
         if self.missed_count > 0 {
             parts.push(format!(
                 "{} reachable cells missed (first: {})",
-                self.missed_count, self.missed[0]
+                self.missed_count,
+                self.missed
+                    .first()
+                    .map_or_else(|| "?".to_string(), |c| c.to_string())
             ));
         }
         if !self.length_matches() {
@@ -299,7 +307,8 @@ impl Report {
         let mut intra = 0.0;
         let mut collisions = 0usize;
         for leg in &path.legs {
-            let lc = &cells[leg.first..=leg.last];
+            // a leg outside the walk (a malformed path) measures as empty
+            let lc = path.leg_cells(leg);
             match leg.kind {
                 LegKind::Sweep { .. } => {
                     sweeps += 1;
@@ -486,6 +495,41 @@ mod tests {
         assert_eq!(r.turns, 2);
         // Eq. 9/12 use all free grids of the map, as printed
         assert!((r.path_efficiency - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn malformed_paths_are_measured_not_panicked_on() {
+        // a path as it might arrive from JSON: legs outside the walk, or no cells at all
+        let g = Grid::from_ascii("...\n...").unwrap();
+        let mut p = path(Cell::new(0, 0), &[(0, 0), (0, 1)], Connectivity::Eight);
+        p.legs.push(boustro_grid::path::Leg {
+            kind: LegKind::Sweep { segment: 1 },
+            first: 1,
+            last: 40,
+        });
+        p.legs.push(boustro_grid::path::Leg {
+            kind: LegKind::Transition {
+                kind: TransitionKind::AStar,
+            },
+            first: 9,
+            last: 2,
+        });
+        let r = Report::new(&g, &p);
+        assert_eq!((r.cells, r.astar_transitions, r.steps), (1, 1, 1));
+        assert_eq!(r.average_cell_length, 0.0);
+        let v = validate(&g, &p, 1.0);
+        assert_eq!(v.missed_count, 4);
+        assert!(v.summary().contains("4 reachable cells missed"));
+        let empty = path(Cell::new(0, 0), &[], Connectivity::Four);
+        let v = validate(&g, &empty, 0.0);
+        assert!(v.wrong_start && !v.is_valid());
+        assert_eq!(Report::new(&g, &empty).steps, 0);
+        // a hand-made verdict whose list is shorter than its count
+        let odd = Validation {
+            missed_count: 3,
+            ..Validation::default()
+        };
+        assert!(odd.summary().contains("first: ?"));
     }
 
     #[test]
