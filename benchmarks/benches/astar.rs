@@ -2,54 +2,14 @@
 //! on the same queries, both with exact costs (straight, diagonal) and the octile heuristic,
 //! 8-connected without corner cutting. Lengths are checked identical before timing.
 
+mod common;
+
+use boustro::Connectivity;
 use boustro::astar::{AStar, Heuristic};
-use boustro::grid::Length;
-use boustro::{Cell, Connectivity, Grid};
 use boustro_benchmarks::movingai;
+use common::{pathfinding_length, sample_queries};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use std::ops::Add;
-
-/// Our exact length, wrapped to satisfy `pathfinding`'s `Zero` bound.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
-struct Cost(Length);
-
-impl Add for Cost {
-    type Output = Cost;
-    fn add(self, o: Cost) -> Cost {
-        Cost(self.0 + o.0)
-    }
-}
-
-impl num_traits::Zero for Cost {
-    fn zero() -> Self {
-        Cost(Length::ZERO)
-    }
-    fn is_zero(&self) -> bool {
-        self.0 == Length::ZERO
-    }
-}
-
-fn octile(a: Cell, b: Cell) -> Cost {
-    Cost(Length::octile(
-        a.row.abs_diff(b.row) as u64,
-        a.col.abs_diff(b.col) as u64,
-    ))
-}
-
-fn pathfinding_length(grid: &Grid, s: Cell, g: Cell) -> Option<Length> {
-    pathfinding::directed::astar::astar(
-        &s,
-        |&c| {
-            grid.neighbours(c, Connectivity::Eight)
-                .map(|(n, l)| (n, Cost(l)))
-                .collect::<Vec<_>>()
-        },
-        |&c| octile(c, g),
-        |&c| c == g,
-    )
-    .map(|(_, c)| c.0)
-}
 
 fn bench(c: &mut Criterion) {
     for map in ["den312d.map", "Boston_0_256.map", "maze512-32-9.map"] {
@@ -58,11 +18,7 @@ fn bench(c: &mut Criterion) {
         };
         // same answers first (exact lengths)
         let mut ours = AStar::new(&grid, Connectivity::Eight).with_heuristic(Heuristic::Octile);
-        let sample: Vec<_> = queries
-            .iter()
-            .step_by((queries.len() / 200).max(1))
-            .copied()
-            .collect();
+        let sample = sample_queries(&queries);
         for &(s, g, opt) in &sample {
             let a = ours.length(s, g).ok().flatten();
             let b = pathfinding_length(&grid, s, g);
