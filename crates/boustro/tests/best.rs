@@ -294,7 +294,8 @@ fn table() {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     let mut missed = Vec::new();
-    for c in &cases {
+    let only = std::env::var("BEST_ONLY").unwrap_or_default();
+    for c in cases.iter().filter(|c| c.name.contains(only.as_str())) {
         let (_, rp, tp) = run("paper", c, &opts);
         let (_, rb, tb) = run("best", c, &opts);
         let target = match meets(c, &rb) {

@@ -1,32 +1,35 @@
 //! The `best` planner: complete, legal coverage walks close to the lower bound, with
 //! few turns.
 //!
-//! Several candidate walks are built and one is kept:
-//! - on maps whose legal-step graph is a tree (1-wide corridors), the exact
-//!   depth-first walk that enters the deepest branch last ([`tree`]); nothing else is
-//!   needed there, it is optimal;
-//! - greedy cover walks ([`greedy`]: step to the unvisited neighbour with the fewest
-//!   unvisited onward neighbours, avoiding local cuts of the unvisited region, then
-//!   straight ahead; when stuck, the geodesically nearest unvisited cell) under three
-//!   rule variants;
-//! - whole-segment sweeps with geodesic (Dijkstra) transitions ([`sweep`]) along rows
-//!   and along columns (on the transposed map), raw and improved;
-//! - every greedy and sweep walk is improved by Or-opt on its order of first entries
-//!   ([`oropt`]), then re-walked with shortest transitions;
-//! - the paper's own plan, as a floor.
+//! A cover walk is fixed by the order in which it first enters the cells (between two
+//! first entries it walks a shortest path), so planning is an open travelling-salesman
+//! problem over cells under the geodesic metric. The planner:
+//! - on maps whose legal-step graph is a tree (1-wide corridors) returns the exact
+//!   depth-first walk that enters the deepest branch last ([`tree`]), which is optimal;
+//! - otherwise builds several walks: greedy cover walks ([`greedy`]: the unvisited
+//!   neighbour with the fewest unvisited onward neighbours, avoiding local cuts of the
+//!   unvisited region; when stuck, the geodesically nearest unvisited cell) and
+//!   whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
+//!   transposed map, along columns;
+//! - improves their first-visit orders by 2-opt and Or-opt with neighbour lists and exact
+//!   distances, then by iterated local search from a fixed seed ([`tsp`]), under
+//!   `length + c * turns` for three turn costs `c` (a tie-break, half a step and about
+//!   two steps), giving walks from shortest to fewest turns;
+//! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
-//! Choice: only walks no longer than the paper's are eligible. With `turn_weight` 0 the
-//! shortest eligible walk with fewer turns than the paper's is returned (the shortest
-//! eligible walk if none has fewer); with `turn_weight` W > 0 the eligible walk with the
-//! least `length + W * turns`.
+//! Choice: with `turn_weight` 0, the shortest eligible walk with fewer turns than the
+//! paper's (the shortest eligible walk if none has fewer); with `turn_weight` W > 0, the
+//! eligible walk with the least `length + W * turns`. The candidates do not depend on W,
+//! so a larger W never returns more turns.
 //!
-//! Everything is deterministic: fixed tie-breaking, no hashing, no randomness.
+//! Everything is deterministic: fixed tie-breaking, a fixed seed, hashing only for
+//! look-ups (never iterated).
 
 mod board;
 mod greedy;
-mod oropt;
 mod sweep;
 mod tree;
+mod tsp;
 
 use crate::plan::{Plan, PlanError, PlanOptions, Planner, StageTimings, check_start};
 use board::{Board, Search};
@@ -99,35 +102,23 @@ impl Planner for Best {
 }
 
 /// Every candidate walk (as cells, with the return home if asked).
+///
+/// Constructions (greedy cover walks, row sweeps, and column sweeps on the transposed
+/// map) are each improved by a local descent on their first-visit order; the best of
+/// them under `length + turn * turns` then gets iterated local search. This runs once
+/// per turn cost (about 0, 0.5 and 2 length units per turn); [`choose`] decides between
+/// the results with the user's `turn_weight`.
 fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Vec<Vec<Cell>> {
     let s = board.pos(start);
     let mut search = Search::new(board.free.len());
     let mut walks: Vec<Vec<Cell>> = Vec::new();
-    let mut push = |b: &Board, w: Vec<usize>, search: &mut Search, flip: bool| {
-        let mut w = w;
-        if opts.return_home {
-            let (end, home) = (*w.last().unwrap_or(&s), w[0]);
-            if let Some(back) = search.route(b, end, home) {
-                w.extend_from_slice(&back[1..]);
-            }
-        }
-        walks.push(
-            w.iter()
-                .map(|&p| {
-                    let c = b.cell(p);
-                    if flip { Cell::new(c.col, c.row) } else { c }
-                })
-                .collect(),
-        );
-    };
     if let Some(w) = tree::walk(board, s) {
-        push(board, w, &mut search, false);
+        walks.push(finish(board, w, s, opts, &mut search, false));
         return walks;
     }
-    // on large maps fewer variants (a time budget, the same for every map of the size)
+    // on large maps fewer variants (a budget by size, the same for every map of the size)
     let large = board.count > LARGE;
-    let variants = if large { 1 } else { 3 };
-    for knobs in [
+    let knobs = [
         greedy::Knobs {
             avoid_split: true,
             straight_first: false,
@@ -140,46 +131,157 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             avoid_split: true,
             straight_first: true,
         },
-    ]
-    .into_iter()
-    .take(variants)
-    {
-        let w = greedy::walk(board, s, knobs, &mut search);
-        let w = improved(board, &w, &mut search);
-        push(board, w, &mut search, false);
-    }
-    // segment sweeps along rows and along columns
+    ];
+    let mut rows: Vec<Vec<usize>> = knobs
+        .iter()
+        .take(if large { 1 } else { 3 })
+        .map(|&k| greedy::walk(board, s, k, &mut search))
+        .collect();
+    rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();
-    let t_reach = reachable(&t_grid, Cell::new(start.col, start.row));
+    let t_start = Cell::new(start.col, start.row);
+    let t_reach = reachable(&t_grid, t_start);
     let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
-    for (b, flip) in [(board, false), (&t_board, true)]
-        .into_iter()
-        .take(if large { 1 } else { 2 })
-    {
-        let search = if flip { &mut t_search } else { &mut search };
-        let st = b.pos(if flip {
-            Cell::new(start.col, start.row)
+    let cols: Vec<Vec<usize>> = if large {
+        Vec::new()
+    } else {
+        vec![sweep::walk(&t_board, t_board.pos(t_start), &mut t_search)]
+    };
+
+    // (turn cost, start moves at turns too, kicks per cell, descend every construction)
+    // The same candidates whatever `turn_weight` is, so that a larger weight can only
+    // pick a walk with as few turns or fewer: length first (a turn is a tie-break worth
+    // 1/29 of a step), a low-turn variant, and a very low-turn one.
+    let variants: [(u32, bool, f64, bool); 3] = [
+        (1, false, 0.3, true),
+        (DEFAULT_TURN, true, 0.25, false),
+        (4 * DEFAULT_TURN, true, 0.1, false),
+    ];
+    let radius = if large {
+        2 * board::STRAIGHT
+    } else {
+        3 * board::STRAIGHT
+    };
+    let base = tsp::Params {
+        radius,
+        ..tsp::Params::default()
+    };
+    let mut m_rows = tsp::Metric::new(board, &base);
+    let mut m_cols = if cols.is_empty() {
+        None
+    } else {
+        Some(tsp::Metric::new(&t_board, &base))
+    };
+    for &(turn, turn_links, per_cell, descend_all) in &variants {
+        let params = tsp::Params {
+            turn,
+            turn_links,
+            ..base
+        };
+        // (objective, transposed, order)
+        let mut pool: Vec<(i64, bool, Vec<u32>)> = Vec::new();
+
+        for (flip, walks_of) in [(false, &rows), (true, &cols)] {
+            let m = if flip {
+                match m_cols.as_mut() {
+                    Some(m) => m,
+                    None => continue,
+                }
+            } else {
+                &mut m_rows
+            };
+            let b = if flip { &t_board } else { board };
+            for w in walks_of.iter() {
+                let mut ids: Vec<u32> = first_visits(b, w).iter().map(|&p| m.id_of(p)).collect();
+                if descend_all {
+                    tsp::improve(m, &mut ids, false, &params, 0);
+                }
+                pool.push((tsp::objective(m, &ids, turn), flip, ids));
+            }
+        }
+        // the best by objective (ties to the earlier construction)
+        let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
+            continue;
+        };
+        let (_, flip, mut ids) = pool.swap_remove(k);
+        let (b, m, search) = if flip {
+            match m_cols.as_mut() {
+                Some(m) => (&t_board, m, &mut t_search),
+                None => continue,
+            }
         } else {
-            start
-        });
-        let w = sweep::walk(b, st, search);
-        let better = improved(b, &w, search);
-        push(b, w, search, flip);
-        push(b, better, search, flip);
+            (board, &mut m_rows, &mut search)
+        };
+        let kicks = kicks_for(b.count, per_cell);
+        tsp::improve(m, &mut ids, false, &params, kicks);
+        let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
+        let w = expand(b, &seq, search);
+        walks.push(finish(
+            b,
+            w,
+            b.pos(if flip { t_start } else { start }),
+            opts,
+            search,
+            flip,
+        ));
+    }
+    // the constructions themselves, unimproved, as low-turn fallbacks
+    for w in rows.iter().skip(rows.len() - 1) {
+        walks.push(finish(board, w.clone(), s, opts, &mut search, false));
+    }
+    for w in &cols {
+        walks.push(finish(
+            &t_board,
+            w.clone(),
+            t_board.pos(t_start),
+            opts,
+            &mut t_search,
+            true,
+        ));
     }
     walks
 }
 
+/// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
+const DEFAULT_TURN: u32 = 15;
+
+/// Rounds of iterated local search for a map of `count` reachable cells.
+fn kicks_for(count: usize, per_cell: f64) -> usize {
+    if let Some(k) = std::env::var("BEST_KICKS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        return k;
+    }
+    ((count as f64 * per_cell) as usize).min(50_000)
+}
+
+/// A walk as cells (transposed back if `flip`), with the return home if asked.
+fn finish(
+    b: &Board,
+    mut w: Vec<usize>,
+    home: usize,
+    opts: &PlanOptions,
+    search: &mut Search,
+    flip: bool,
+) -> Vec<Cell> {
+    if opts.return_home {
+        let end = *w.last().unwrap_or(&home);
+        if let Some(back) = search.route(b, end, home) {
+            w.extend_from_slice(&back[1..]);
+        }
+    }
+    w.iter()
+        .map(|&p| {
+            let c = b.cell(p);
+            if flip { Cell::new(c.col, c.row) } else { c }
+        })
+        .collect()
+}
+
 /// Reachable cells above which only one greedy variant and one sweep axis are tried.
 const LARGE: usize = 200_000;
-
-/// A walk improved by Or-opt on its order of first entries.
-fn improved(board: &Board, walk: &[usize], search: &mut Search) -> Vec<usize> {
-    let mut seq = first_visits(board, walk);
-    oropt::improve(board, walk, &mut seq, 3, search);
-    expand(board, &seq, search)
-}
 
 /// Pick the walk to return. Only walks no longer than the paper's are eligible (the
 /// paper's own walk is among the candidates). With `turn_weight` 0, the shortest walk
@@ -194,6 +296,17 @@ fn choose(
     let mut scored: Vec<(f64, usize, Vec<Cell>)> = candidates
         .into_iter()
         .map(|c| (cost(&c, 0.0), boustro_metrics::turns(&c).0, c))
+        .inspect(|(l, t, c)| {
+            if std::env::var_os("BEST_DEBUG").is_some() {
+                let n = {
+                    let mut v = c.clone();
+                    v.sort();
+                    v.dedup();
+                    v.len()
+                };
+                eprintln!("  candidate len/LB {:.4} turns {t}", l / (n as f64 - 1.0));
+            }
+        })
         .filter(|(len, _, _)| *len <= paper_len + 1e-9)
         .collect();
     let key = |&(len, turns, _): &(f64, usize, Vec<Cell>)| -> (bool, f64) {

@@ -1,0 +1,967 @@
+//! 2-opt and Or-opt on the order of first visits, with neighbour lists.
+//!
+//! A cover walk is determined by the order in which it first enters the cells; between
+//! two consecutive first entries it walks a shortest path. So its length is the cost of
+//! an open travelling-salesman path over the cells under the geodesic metric, and the
+//! classic local search applies:
+//! - **2-opt** reverses a stretch of the order, replacing two links by two others;
+//! - **Or-opt** moves a chain of one to three cells, either way round, between two
+//!   other consecutive cells.
+//!
+//! The objective is `length + turn * turns`, where a turn is a change of heading at a
+//! cell between its incoming and outgoing link (a link longer than one step counts as a
+//! turn at both ends). Moves are judged by recomputing the objective over the few
+//! cells around the links they change, so any objective of that local form works.
+//!
+//! Every improving move must remove a *wasteful* link (anything longer than one
+//! straight step), so the search runs from a work list of wasteful links and tries only
+//! new links to cells in the neighbour lists (cells within a small geodesic radius,
+//! with their exact distances). Reversals and shifts are limited to a window of
+//! positions, which keeps each move cheap on large maps. Distances beyond the radius
+//! come from a bounded A* and are memoised; everything is deterministic (the memo is
+//! only looked up, never iterated).
+
+use super::board::{Board, DIAGONAL, STRAIGHT, Search};
+use std::collections::{HashMap, VecDeque};
+
+const NONE: u32 = u32::MAX;
+/// A distance that no move can afford.
+const FAR: u32 = u32::MAX / 8;
+
+/// Tunables of the local search.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Params {
+    /// Neighbour-list radius in step-cost units.
+    pub radius: u32,
+    /// Longest stretch a move may reverse or shift, in positions.
+    pub window: usize,
+    /// Longest chain Or-opt moves.
+    pub max_chain: usize,
+    /// Cells a fallback distance search may settle.
+    pub search_limit: usize,
+    /// Cost of one turn (a change of heading between consecutive links) in step-cost
+    /// units; 0 optimises length alone.
+    pub turn: u32,
+    /// Also start moves from straight links with a turn at one end (slower, fewer turns).
+    pub turn_links: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            radius: 3 * STRAIGHT,
+            window: 50_000,
+            max_chain: 3,
+            search_limit: 400,
+            turn: 0,
+            turn_links: false,
+        }
+    }
+}
+
+/// Cells with compact ids and their neighbour lists with exact distances.
+pub(crate) struct Metric<'b> {
+    board: &'b Board,
+    /// Board position of each id.
+    pos: Vec<u32>,
+    /// Id of each board position (`NONE` if not a reachable cell).
+    id: Vec<u32>,
+    start: Vec<u32>,
+    /// `(id, distance)` sorted by distance, then id.
+    list: Vec<(u32, u32)>,
+    /// Row and column of each id.
+    rc: Vec<(i32, i32)>,
+    /// Exact distances to the cells of the `(2 BOX + 1)^2` box around each id (`u8::MAX`:
+    /// not within [`TABLE_RADIUS`]).
+    table: Vec<u8>,
+    memo: HashMap<(u32, u32), u32, Fast>,
+    beyond: std::collections::HashSet<(u32, u32), Fast>,
+    search: Search,
+    limit: usize,
+}
+
+/// Half the side of the distance box kept per cell.
+const BOX: i32 = 3;
+const SIDE: i32 = 2 * BOX + 1;
+/// Distances up to this many step-cost units are kept in the box table.
+const TABLE_RADIUS: u32 = BOX as u32 * DIAGONAL;
+
+/// A fast deterministic hasher for pairs of ids (multiplicative).
+#[derive(Clone, Copy, Default, Debug)]
+struct FastHasher(u64);
+
+impl std::hash::Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ b as u64).wrapping_mul(0x51_7C_C1_B7_27_22_0A_95);
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.0 = (self.0.rotate_left(32) ^ v as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+type Fast = std::hash::BuildHasherDefault<FastHasher>;
+
+impl<'b> Metric<'b> {
+    pub fn new(board: &'b Board, params: &Params) -> Metric<'b> {
+        let mut id = vec![NONE; board.free.len()];
+        let mut pos = Vec::with_capacity(board.count);
+        for p in board.cells() {
+            id[p] = pos.len() as u32;
+            pos.push(p as u32);
+        }
+        // bounded Dijkstra from every cell
+        let mut dist = vec![FAR; board.free.len()];
+        let mut touched: Vec<usize> = Vec::new();
+        let mut heap = std::collections::BinaryHeap::new();
+        let mut start = Vec::with_capacity(pos.len() + 1);
+        let mut list = Vec::with_capacity(pos.len() * 24);
+        let rc: Vec<(i32, i32)> = pos
+            .iter()
+            .map(|&p| ((p as usize / board.w) as i32, (p as usize % board.w) as i32))
+            .collect();
+        let mut table = vec![u8::MAX; pos.len() * (SIDE * SIDE) as usize];
+        let bound = params.radius.max(TABLE_RADIUS);
+        for (a, &p) in pos.iter().enumerate() {
+            let p = p as usize;
+            let (pr, pc) = rc[a];
+            start.push(list.len() as u32);
+            dist[p] = 0;
+            touched.push(p);
+            heap.push(std::cmp::Reverse((0u32, p as u32)));
+            let first = list.len();
+            while let Some(std::cmp::Reverse((d, q))) = heap.pop() {
+                let q = q as usize;
+                if d > dist[q] {
+                    continue;
+                }
+                let (qr, qc) = rc[id[q] as usize];
+                let (dr, dc) = (qr - pr, qc - pc);
+                if dr.abs() <= BOX && dc.abs() <= BOX && d <= TABLE_RADIUS {
+                    table[a * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize] =
+                        d as u8;
+                }
+                if q != p && d <= params.radius {
+                    list.push((id[q], d));
+                }
+                for dir in 0..board.ndirs {
+                    if !board.can(q, dir) {
+                        continue;
+                    }
+                    let r = board.step(q, dir);
+                    let nd = d + if dir < 4 { STRAIGHT } else { DIAGONAL };
+                    if nd <= bound && nd < dist[r] {
+                        if dist[r] == FAR {
+                            touched.push(r);
+                        }
+                        dist[r] = nd;
+                        heap.push(std::cmp::Reverse((nd, r as u32)));
+                    }
+                }
+            }
+            list[first..].sort_unstable_by_key(|&(i, d)| (d, i));
+            for t in touched.drain(..) {
+                dist[t] = FAR;
+            }
+        }
+        start.push(list.len() as u32);
+        Metric {
+            board,
+            pos,
+            id,
+            start,
+            list,
+            rc,
+            table,
+            memo: HashMap::default(),
+            beyond: std::collections::HashSet::default(),
+            search: Search::new(board.free.len()),
+            limit: params.search_limit,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn id_of(&self, p: usize) -> u32 {
+        self.id[p]
+    }
+
+    pub fn pos_of(&self, i: u32) -> usize {
+        self.pos[i as usize] as usize
+    }
+
+    pub fn neighbours(&self, a: u32) -> &[(u32, u32)] {
+        &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize]
+    }
+
+    /// The exact geodesic distance in step-cost units (for links of the current order).
+    pub fn d(&mut self, a: u32, b: u32) -> u32 {
+        self.lookup(a, b, usize::MAX)
+    }
+
+    /// The distance if a bounded search finds it, else `FAR` (for proposed links: a
+    /// move whose new link is that far is not worth making).
+    pub fn d_new(&mut self, a: u32, b: u32) -> u32 {
+        let limit = self.limit;
+        self.lookup(a, b, limit)
+    }
+
+    fn lookup(&mut self, a: u32, b: u32, limit: usize) -> u32 {
+        if a == b {
+            return 0;
+        }
+        let (ra, ca) = self.rc[a as usize];
+        let (rb, cb) = self.rc[b as usize];
+        let (dr, dc) = (rb - ra, cb - ca);
+        if dr.abs() <= BOX && dc.abs() <= BOX {
+            let t = self.table
+                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize];
+            if t != u8::MAX {
+                return t as u32;
+            }
+        }
+        let key = if a < b { (a, b) } else { (b, a) };
+        if let Some(&d) = self.memo.get(&key) {
+            return d;
+        }
+        if limit != usize::MAX && self.beyond.contains(&key) {
+            return FAR;
+        }
+        let (pa, pb) = (self.pos_of(a), self.pos_of(b));
+        match self.search.astar(self.board, pa, pb, limit, false) {
+            Some((d, _)) => {
+                self.memo.insert(key, d);
+                d
+            }
+            None => {
+                if limit != usize::MAX {
+                    self.beyond.insert(key);
+                }
+                FAR
+            }
+        }
+    }
+}
+
+/// Improve an open order of cell ids (`seq[0]` is the start and stays first; with
+/// `closed`, the last element is the start again and stays last): a local descent, then
+/// `kicks` rounds of iterated local search (a random chain move near a wasteful link,
+/// descent, kept only if the objective did not get worse), from a fixed seed.
+pub(crate) fn improve(
+    m: &mut Metric<'_>,
+    seq: &mut [u32],
+    closed: bool,
+    params: &Params,
+    kicks: usize,
+) {
+    let n = seq.len();
+    if n < 3 {
+        return;
+    }
+    let mut at = vec![NONE; m.len()];
+    for (k, &c) in seq.iter().enumerate() {
+        if !(closed && k == n - 1) {
+            at[c as usize] = k as u32;
+        }
+    }
+    let last = if closed { n - 2 } else { n - 1 };
+    let mut t = Tour {
+        seq,
+        at,
+        last,
+        params: *params,
+        queue: VecDeque::new(),
+        queued: vec![false; m.len()],
+    };
+    for k in 0..n - 1 {
+        if t.wasteful(m, k) {
+            let c = t.seq[k];
+            t.enqueue(c);
+        }
+    }
+    t.descend(m, None, 20 * n + 1000);
+    let mut rng = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng
+    };
+    let mut undo: Vec<Move> = Vec::new();
+    for _ in 0..kicks {
+        // a wasteful link near a random position
+        let mut i = 1 + (next() as usize) % (last.max(2) - 1);
+        let mut tries = 0;
+        while i + 1 < t.n() && !t.wasteful(m, i) && tries < 64 {
+            i += 1;
+            tries += 1;
+        }
+        if i + 1 >= t.n() || i == 0 {
+            continue;
+        }
+        let len = 1 + (next() as usize) % 8;
+        let (s, k) = if next() % 2 == 0 {
+            // chain after the link moved forward
+            let s = i + 1;
+            (s, s + len - 1 + 1 + (next() as usize) % 24)
+        } else {
+            // chain before the link moved backward
+            if i + 1 < len + 1 {
+                continue;
+            }
+            let s = i + 1 - len;
+            (s, s.saturating_sub(2 + (next() as usize) % 24))
+        };
+        let e = s + len - 1;
+        if s == 0 || e > last || k > last || (k + 1 >= s && k <= e) {
+            continue;
+        }
+        let mv = Move::Chain {
+            s,
+            len,
+            k,
+            rev: next() % 2 == 0,
+        };
+        undo.clear();
+        let mut total = t.delta(m, mv);
+        let touched = t.apply(mv);
+        undo.push(t.inverse(mv));
+        for c in touched {
+            t.enqueue(c);
+        }
+        total += t.descend(m, Some(&mut undo), 200);
+        if total > 0 {
+            while let Some(u) = undo.pop() {
+                t.apply(u);
+            }
+            t.clear_queue();
+        }
+    }
+}
+
+/// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.
+const JUMP: u8 = 255;
+
+fn heading(m: &Metric<'_>, a: u32, b: u32, d: u32) -> u8 {
+    if d > DIAGONAL {
+        return JUMP;
+    }
+    let (ra, ca) = m.rc[a as usize];
+    let (rb, cb) = m.rc[b as usize];
+    match (rb - ra, cb - ca) {
+        (-1, 0) => 0,
+        (0, 1) => 1,
+        (1, 0) => 2,
+        (0, -1) => 3,
+        (-1, 1) => 4,
+        (1, 1) => 5,
+        (1, -1) => 6,
+        (-1, -1) => 7,
+        _ => JUMP,
+    }
+}
+
+/// `sum of links + turn * turns at interior cells` of a short run of cells. Existing
+/// links use exact distances; with `proposed`, links may be new and use bounded ones.
+fn local(m: &mut Metric<'_>, cells: &[u32], turn: u32, proposed: bool) -> i64 {
+    let mut cost = 0i64;
+    let mut prev_h: Option<u8> = None;
+    for w in cells.windows(2) {
+        let d = if proposed {
+            m.d_new(w[0], w[1])
+        } else {
+            m.d(w[0], w[1])
+        };
+        cost += d as i64;
+        if turn > 0 {
+            let h = heading(m, w[0], w[1], d);
+            if let Some(ph) = prev_h {
+                if ph == JUMP || h == JUMP || ph != h {
+                    cost += turn as i64;
+                }
+            }
+            prev_h = Some(h);
+        }
+    }
+    cost
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Move {
+    /// Reverse positions `p..=q`.
+    Reverse(usize, usize),
+    /// Move the chain at `s..s+len` to after position `k`, reversed if `rev`.
+    Chain {
+        s: usize,
+        len: usize,
+        k: usize,
+        rev: bool,
+    },
+}
+
+struct Tour<'s> {
+    seq: &'s mut [u32],
+    at: Vec<u32>,
+    last: usize,
+    params: Params,
+    queue: VecDeque<u32>,
+    queued: Vec<bool>,
+}
+
+/// A copy of a neighbour list on the stack (at most 64 entries, nearest first).
+struct Near {
+    buf: [(u32, u32); 64],
+    len: usize,
+}
+
+impl Near {
+    fn of(m: &Metric<'_>, a: u32) -> Near {
+        let list = m.neighbours(a);
+        let len = list.len().min(64);
+        let mut buf = [(0u32, 0u32); 64];
+        buf[..len].copy_from_slice(&list[..len]);
+        Near { buf, len }
+    }
+    fn items(&self) -> &[(u32, u32)] {
+        &self.buf[..self.len]
+    }
+}
+
+/// Collects a few cells into a stack buffer.
+#[derive(Default)]
+struct Run {
+    buf: [u32; 16],
+    len: usize,
+}
+
+impl Run {
+    fn push(&mut self, c: u32) {
+        if self.len < self.buf.len() {
+            self.buf[self.len] = c;
+            self.len += 1;
+        }
+    }
+    fn cells(&self) -> &[u32] {
+        &self.buf[..self.len]
+    }
+}
+
+impl Tour<'_> {
+    fn n(&self) -> usize {
+        self.seq.len()
+    }
+
+    fn enqueue(&mut self, c: u32) {
+        if !self.queued[c as usize] {
+            self.queued[c as usize] = true;
+            self.queue.push_back(c);
+        }
+    }
+
+    fn clear_queue(&mut self) {
+        while let Some(c) = self.queue.pop_front() {
+            self.queued[c as usize] = false;
+        }
+    }
+
+    /// Apply improving moves from the work list until it is empty or `max_moves` were
+    /// made; returns the summed change of the objective (negative), logging the inverse
+    /// of every move into `undo` if given.
+    fn descend(
+        &mut self,
+        m: &mut Metric<'_>,
+        mut undo: Option<&mut Vec<Move>>,
+        max_moves: usize,
+    ) -> i64 {
+        let mut total = 0i64;
+        let mut moves = 0usize;
+        let n = self.n();
+        while let Some(a) = self.queue.pop_front() {
+            self.queued[a as usize] = false;
+            let i = self.at[a as usize];
+            if i == NONE || i as usize + 1 >= n || !self.wasteful(m, i as usize) {
+                continue;
+            }
+            if let Some((mv, d)) = self.find(m, i as usize) {
+                total += d;
+                let touched = self.apply(mv);
+                if let Some(u) = undo.as_deref_mut() {
+                    u.push(self.inverse(mv));
+                }
+                for c in touched {
+                    self.enqueue(c);
+                }
+                moves += 1;
+                if moves >= max_moves {
+                    self.clear_queue();
+                    break;
+                }
+            }
+        }
+        total
+    }
+
+    /// The move that undoes `mv` (applied right after it).
+    fn inverse(&self, mv: Move) -> Move {
+        match mv {
+            Move::Reverse(..) => mv,
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                if k > e {
+                    Move::Chain {
+                        s: k + 1 - len,
+                        len,
+                        k: s - 1,
+                        rev,
+                    }
+                } else {
+                    Move::Chain {
+                        s: k + 1,
+                        len,
+                        k: e,
+                        rev,
+                    }
+                }
+            }
+        }
+    }
+
+    /// True if the link after position `k` is not a single straight step, or (when
+    /// turns cost) the heading changes at one of its ends.
+    fn wasteful(&self, m: &mut Metric<'_>, k: usize) -> bool {
+        let n = self.n();
+        if k + 1 >= n {
+            return false;
+        }
+        if m.d(self.seq[k], self.seq[k + 1]) > STRAIGHT {
+            return true;
+        }
+        if self.params.turn == 0 || !self.params.turn_links {
+            return false;
+        }
+        let hd = |m: &mut Metric<'_>, a: u32, b: u32| {
+            let d = m.d(a, b);
+            heading(m, a, b, d)
+        };
+        let h = hd(m, self.seq[k], self.seq[k + 1]);
+        (k >= 1 && hd(m, self.seq[k - 1], self.seq[k]) != h)
+            || (k + 2 < n && hd(m, self.seq[k + 1], self.seq[k + 2]) != h)
+    }
+
+    /// The cells at positions `lo..=hi` (clipped) of the order as it would be after
+    /// `mv`, without applying it.
+    fn after(&self, mv: Move, lo: usize, hi: usize) -> Run {
+        let mut r = Run::default();
+        let n = self.n();
+        for k in lo..=hi.min(n - 1) {
+            let src = match mv {
+                Move::Reverse(p, q) if k >= p && k <= q => p + q - k,
+                Move::Reverse(..) => k,
+                Move::Chain { s, len, k: at, rev } => {
+                    let e = s + len - 1;
+                    if at > e {
+                        // positions s..=at: the part after the chain moves left, chain at the end
+                        if k < s || k > at {
+                            k
+                        } else if k + len <= at {
+                            k + len
+                        } else {
+                            let off = k - (at + 1 - len);
+                            if rev { e - off } else { s + off }
+                        }
+                    } else if k <= at || k > e {
+                        k
+                    } else if k <= at + len {
+                        let off = k - (at + 1);
+                        if rev { e - off } else { s + off }
+                    } else {
+                        k - len
+                    }
+                }
+            };
+            r.push(self.seq[src]);
+        }
+        r
+    }
+
+    fn before(&self, lo: usize, hi: usize) -> Run {
+        let mut r = Run::default();
+        for k in lo..=hi.min(self.n() - 1) {
+            r.push(self.seq[k]);
+        }
+        r
+    }
+
+    /// The change of the summed link lengths alone (turns ignored) for a move.
+    fn link_delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let n = self.n();
+        let l = |m: &mut Metric<'_>, a: usize, b: usize, new: bool| -> i64 {
+            if b >= n {
+                0
+            } else if new {
+                m.d_new(self.seq[a], self.seq[b]) as i64
+            } else {
+                m.d(self.seq[a], self.seq[b]) as i64
+            }
+        };
+        match mv {
+            Move::Reverse(p, q) => {
+                let old = l(m, p - 1, p, false) + l(m, q, q + 1, false);
+                let new = l(m, p - 1, q, true) + l(m, p, q + 1, true);
+                new - old
+            }
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let (x, y) = if rev { (e, s) } else { (s, e) };
+                let old = l(m, s - 1, s, false) + l(m, e, e + 1, false) + l(m, k, k + 1, false);
+                let new = l(m, s - 1, e + 1, true) + l(m, k, x, true) + l(m, y, k + 1, true);
+                new - old
+            }
+        }
+    }
+
+    /// `objective after - objective before` for a move.
+    fn delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let n = self.n();
+        let turn = self.params.turn;
+        let eval = |m: &mut Metric<'_>, lo: usize, hi: usize| -> i64 {
+            let before = self.before(lo, hi);
+            let after = self.after(mv, lo, hi);
+            local(m, after.cells(), turn, true) - local(m, before.cells(), turn, false)
+        };
+        match mv {
+            Move::Reverse(p, q) => {
+                if q <= p + 3 || q - p + 5 <= 16 {
+                    eval(m, p.saturating_sub(2), (q + 2).min(n - 1))
+                } else {
+                    eval(m, p.saturating_sub(2), p + 1) + eval(m, q - 1, (q + 2).min(n - 1))
+                }
+            }
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let lo = s.min(k + 1).saturating_sub(2);
+                let hi = (e.max(k + 1) + 2).min(n - 1);
+                if hi - lo < 16 {
+                    return eval(m, lo, hi);
+                }
+                // far apart: the removal and the insertion separately
+                let mut rb = Run::default();
+                let mut ra = Run::default();
+                for j in s.saturating_sub(2)..=(e + 2).min(n - 1) {
+                    rb.push(self.seq[j]);
+                    if j < s || j > e {
+                        ra.push(self.seq[j]);
+                    }
+                }
+                let mut ib = Run::default();
+                let mut ia = Run::default();
+                for j in k.saturating_sub(1)..=(k + 2).min(n - 1) {
+                    ib.push(self.seq[j]);
+                    ia.push(self.seq[j]);
+                    if j == k {
+                        for o in 0..len {
+                            ia.push(self.seq[if rev { e - o } else { s + o }]);
+                        }
+                    }
+                }
+                local(m, ra.cells(), turn, true) - local(m, rb.cells(), turn, false)
+                    + local(m, ia.cells(), turn, true)
+                    - local(m, ib.cells(), turn, false)
+            }
+        }
+    }
+
+    /// Apply a move; returns the cells whose links changed.
+    fn apply(&mut self, mv: Move) -> Vec<u32> {
+        let n = self.n();
+        let closed = self.last + 1 < n;
+        let pick = |seq: &[u32], ks: &[usize]| -> Vec<u32> {
+            ks.iter().filter(|&&k| k < n).map(|&k| seq[k]).collect()
+        };
+        match mv {
+            Move::Reverse(p, q) => {
+                let mut t = pick(self.seq, &[p.saturating_sub(1), p, q, q + 1]);
+                self.seq[p..=q].reverse();
+                for k in p..=q {
+                    self.at[self.seq[k] as usize] = k as u32;
+                }
+                t.extend(pick(self.seq, &[p, q]));
+                t
+            }
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let t = pick(self.seq, &[s - 1, s, e, e + 1, k, k + 1]);
+                let (lo, hi) = if k > e {
+                    self.seq[s..=k].rotate_left(len);
+                    if rev {
+                        self.seq[k + 1 - len..=k].reverse();
+                    }
+                    (s, k)
+                } else {
+                    self.seq[k + 1..=e].rotate_right(len);
+                    if rev {
+                        self.seq[k + 1..k + 1 + len].reverse();
+                    }
+                    (k + 1, e)
+                };
+                for j in lo..=hi {
+                    if !(closed && j == n - 1) {
+                        self.at[self.seq[j] as usize] = j as u32;
+                    }
+                }
+                t
+            }
+        }
+    }
+
+    fn pos(&self, c: u32) -> Option<usize> {
+        let j = self.at[c as usize];
+        (j != NONE).then_some(j as usize)
+    }
+
+    /// An improving move that removes the wasteful link after position `i`.
+    fn find(&mut self, m: &mut Metric<'_>, i: usize) -> Option<(Move, i64)> {
+        let w = self.params.window;
+        let last = self.last;
+        let (a, b) = (self.seq[i], self.seq[i + 1]);
+        let e = m.d(a, b);
+        let na = Near::of(m, a);
+        let nb = Near::of(m, b);
+        let (na, nb) = (na.items(), nb.items());
+        // a move changes turns at six cells at most: skip it unless its links alone come
+        // within that much of an improvement
+        let slack = 6 * self.params.turn as i64;
+        let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
+            let ld = t.link_delta(m, mv);
+            if ld >= slack {
+                return None;
+            }
+            let d = if slack == 0 { ld } else { t.delta(m, mv) };
+            (d < 0).then_some(d)
+        };
+        // 2-opt: new link (a, c)
+        for &(c, dac) in na {
+            if dac >= e + self.params.turn * 2 {
+                break;
+            }
+            let Some(j) = self.pos(c) else { continue };
+            if j > i + 1 && j <= last && j - i <= w {
+                let mv = Move::Reverse(i + 1, j);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            } else if j < i && i - j <= w {
+                let mv = Move::Reverse(j + 1, i);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            }
+        }
+        // 2-opt: new link (c, b)
+        for &(c, dbc) in nb {
+            if dbc >= e + self.params.turn * 2 {
+                break;
+            }
+            let Some(j) = self.pos(c) else { continue };
+            if j > i + 2 && j <= last + 1 && j - i <= w {
+                let mv = Move::Reverse(i + 1, j - 1);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            } else if j < i && j >= 1 && i - j <= w {
+                let mv = Move::Reverse(j, i);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            }
+        }
+        // Or-opt: a chain next to the link moved next to a neighbour of its ends
+        for len in 1..=self.params.max_chain {
+            let mut starts = Vec::with_capacity(2);
+            if i + 1 > len {
+                starts.push(i + 1 - len);
+            }
+            if i + len <= last {
+                starts.push(i + 1);
+            }
+            for s in starts {
+                let e = s + len - 1;
+                if s == 0 || e > last {
+                    continue;
+                }
+                let (x, y) = (self.seq[s], self.seq[e]);
+                let mut cands: Vec<u32> = m
+                    .neighbours(x)
+                    .iter()
+                    .chain(m.neighbours(y).iter())
+                    .filter(|&&(_, d)| d <= DIAGONAL)
+                    .map(|&(c, _)| c)
+                    .collect();
+                cands.sort_unstable();
+                cands.dedup();
+                for c in cands {
+                    let Some(j) = self.pos(c) else { continue };
+                    for k in [j, j.wrapping_sub(1)] {
+                        if k >= self.n() || (k + 1 >= s && k <= e) || k.abs_diff(s) > w || k > last
+                        {
+                            continue;
+                        }
+                        for rev in [false, true] {
+                            let mv = Move::Chain { s, len, k, rev };
+                            if let Some(d) = try_move(self, m, mv) {
+                                return Some((mv, d));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Or-opt: a chain near a or b moved into the link
+        let close = |l: &[(u32, u32)]| {
+            l.iter()
+                .take_while(|&&(_, d)| d <= DIAGONAL)
+                .map(|&(c, _)| c)
+                .collect::<Vec<u32>>()
+        };
+        let (ca, cb) = (close(na), close(nb));
+        for c in ca
+            .iter()
+            .copied()
+            .chain(cb.iter().copied().filter(|c| !ca.contains(c)))
+        {
+            let Some(j) = self.pos(c) else { continue };
+            for len in 1..=self.params.max_chain {
+                for s in [j, (j + 1).saturating_sub(len)] {
+                    let e = s + len - 1;
+                    if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
+                        for rev in [false, true] {
+                            let mv = Move::Chain { s, len, k: i, rev };
+                            if let Some(d) = try_move(self, m, mv) {
+                                return Some((mv, d));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The objective of an order (length in step-cost units plus `turn` per turn).
+pub(crate) fn objective(m: &mut Metric<'_>, seq: &[u32], turn: u32) -> i64 {
+    local(m, seq, turn, false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use boustro_grid::components::reachable;
+    use boustro_grid::{Cell, Connectivity, Grid};
+
+    fn board(text: &str) -> (Grid, Board) {
+        let g = Grid::from_ascii(text).unwrap();
+        let r = reachable(&g, g.free_cells().next().unwrap());
+        let b = Board::new(&g, &r, Connectivity::Eight);
+        (g, b)
+    }
+
+    #[test]
+    fn moves_never_worsen_and_delta_is_exact() {
+        let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
+        for turn in [0, 8, 29] {
+            let params = Params {
+                turn,
+                ..Params::default()
+            };
+            let mut m = Metric::new(&b, &params);
+            // a poor order: row-major, always left to right
+            let mut seq: Vec<u32> = (0..m.len() as u32).collect();
+            let before = objective(&mut m, &seq, turn);
+            improve(&mut m, &mut seq, false, &params, 200);
+            let after = objective(&mut m, &seq, turn);
+            assert!(after < before, "turn {turn}: {after} !< {before}");
+            let mut sorted = seq.clone();
+            sorted.sort();
+            assert_eq!(
+                sorted,
+                (0..m.len() as u32).collect::<Vec<_>>(),
+                "a permutation"
+            );
+            assert_eq!(seq[0], 0, "start stays first");
+        }
+    }
+
+    #[test]
+    fn delta_matches_full_recount() {
+        let (_, b) = board("..........\n..##......\n..........\n......#...\n..........");
+        let params = Params {
+            turn: 10,
+            ..Params::default()
+        };
+        let mut m = Metric::new(&b, &params);
+        let n = m.len();
+        let base: Vec<u32> = (0..n as u32).collect();
+        let mut x = 12345u64;
+        for _ in 0..400 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let mut seq = base.clone();
+            // shuffle a little
+            seq[1..].rotate_left((x % 7) as usize);
+            let mut at = vec![NONE; n];
+            for (k, &c) in seq.iter().enumerate() {
+                at[c as usize] = k as u32;
+            }
+            let mut t = Tour {
+                seq: &mut seq,
+                at,
+                last: n - 1,
+                params,
+                queue: VecDeque::new(),
+                queued: vec![false; n],
+            };
+            let r = |k: u64| (x >> k) as usize;
+            let mv = if x % 2 == 0 {
+                let p = 1 + r(8) % (n - 2);
+                let q = p + 1 + r(16) % (n - 1 - p);
+                Move::Reverse(p, q)
+            } else {
+                let len = 1 + r(8) % 3;
+                let s = 1 + r(12) % (n - len - 1);
+                let k = r(20) % n;
+                if k + 1 >= s && k < s + len {
+                    continue;
+                }
+                Move::Chain {
+                    s,
+                    len,
+                    k,
+                    rev: r(30) % 2 == 1,
+                }
+            };
+            let before = objective(&mut m, t.seq, 10);
+            let original = t.seq.to_vec();
+            let d = t.delta(&mut m, mv);
+            t.apply(mv);
+            let after = objective(&mut m, t.seq, 10);
+            assert_eq!(after - before, d, "{mv:?}");
+            // the inverse move restores the order (used to undo rejected kicks)
+            let inv = t.inverse(mv);
+            t.apply(inv);
+            assert_eq!(t.seq.to_vec(), original, "{mv:?} then {inv:?}");
+            t.apply(mv);
+            for (k, &c) in t.seq.iter().enumerate() {
+                assert_eq!(t.at[c as usize] as usize, k);
+            }
+        }
+        let _ = Cell::new(0, 0);
+    }
+}
