@@ -18,7 +18,8 @@
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
 //! Choice: with `turn_weight` 0, the shortest eligible walk with fewer turns than the
-//! paper's (the shortest eligible walk if none has fewer); with `turn_weight` W > 0, the
+//! paper's if it is at most 5 % longer than the shortest eligible walk, else the
+//! shortest eligible walk; with `turn_weight` W > 0, the
 //! eligible walk with the least `length + W * turns`. The candidates do not depend on W,
 //! so a larger W never returns more turns.
 //!
@@ -173,7 +174,18 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     } else {
         Some(tsp::Metric::new(&t_board, &base))
     };
-    for &(turn, turn_links, per_cell, descend_all) in &variants {
+    // budget by size, the same for every map of the size: medium maps get fewer kicks,
+    // large maps only the length variant without kicks
+    let medium = board.count > MEDIUM;
+    let variants = if large { &variants[..1] } else { &variants[..] };
+    for &(turn, turn_links, per_cell, descend_all) in variants {
+        let per_cell = if large {
+            0.0
+        } else if medium {
+            per_cell / 5.0
+        } else {
+            per_cell
+        };
         let params = tsp::Params {
             turn,
             turn_links,
@@ -283,10 +295,18 @@ fn finish(
 /// Reachable cells above which only one greedy variant and one sweep axis are tried.
 const LARGE: usize = 200_000;
 
+/// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
+/// walk with fewer turns than the paper's may be and still be preferred.
+const TURN_SLACK: f64 = 0.05;
+
+/// Reachable cells above which iterated local search gets a fifth of the kicks.
+const MEDIUM: usize = 20_000;
+
 /// Pick the walk to return. Only walks no longer than the paper's are eligible (the
 /// paper's own walk is among the candidates). With `turn_weight` 0, the shortest walk
-/// with fewer turns than the paper's if there is one, else the shortest; otherwise the
-/// least `length + turn_weight * turns`. Ties go to the earlier candidate.
+/// with fewer turns than the paper's if it is at most [`TURN_SLACK`] longer than the
+/// shortest, else the shortest; otherwise the least `length + turn_weight * turns`.
+/// Ties go to the earlier candidate.
 fn choose(
     candidates: Vec<Vec<Cell>>,
     paper_len: f64,
@@ -309,9 +329,12 @@ fn choose(
         })
         .filter(|(len, _, _)| *len <= paper_len + 1e-9)
         .collect();
+    let shortest = scored.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
     let key = |&(len, turns, _): &(f64, usize, Vec<Cell>)| -> (bool, f64) {
         if turn_weight == 0.0 {
-            (turns >= paper_turns, len)
+            // fewer turns than the paper's, for at most TURN_SLACK more length
+            let trade = turns < paper_turns && len <= shortest * (1.0 + TURN_SLACK) + 1e-9;
+            (!trade, len)
         } else {
             (false, len + turn_weight * turns as f64)
         }
