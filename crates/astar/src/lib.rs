@@ -661,13 +661,40 @@ impl<'g> AStar<'g> {
     /// The shortest path from `from` to `to`: `Ok(None)` if there is none, an error if an
     /// end point is outside the grid or blocked.
     pub fn route(&mut self, from: Cell, to: Cell) -> Result<Option<Route>, RouteError> {
+        let mut cells = Vec::new();
+        Ok(self
+            .route_into(from, to, &mut cells)?
+            .map(|length| Route { cells, length }))
+    }
+
+    /// Like [`AStar::route`], but the cells go into `cells` (cleared first, left empty if
+    /// there is no path), so that many queries can reuse one allocation; returns the
+    /// length.
+    ///
+    /// ```
+    /// use boustro_astar::AStar;
+    /// use boustro_grid::{Cell, Connectivity, Grid};
+    /// let g = Grid::from_ascii("...\n.#.\n...").unwrap();
+    /// let mut search = AStar::new(&g, Connectivity::Eight);
+    /// let mut cells = Vec::new();
+    /// let len = search.route_into(Cell::new(0, 1), Cell::new(2, 1), &mut cells).unwrap();
+    /// assert_eq!(len.map(|l| l.to_f64()), Some(4.0));
+    /// assert_eq!(cells.len(), 5);
+    /// ```
+    pub fn route_into(
+        &mut self,
+        from: Cell,
+        to: Cell,
+        cells: &mut Vec<Cell>,
+    ) -> Result<Option<Length>, RouteError> {
+        cells.clear();
         if !self.search(from, to)? {
             return Ok(None);
         }
         let (start, goal) = (self.grid.index(from), self.grid.index(to));
         let [s, d] = self.g[goal];
         let offsets = self.offsets();
-        let mut cells = Vec::with_capacity((s + d) as usize + 1);
+        cells.reserve((s + d) as usize + 1);
         let mut i = goal;
         cells.push(to);
         while i != start {
@@ -676,10 +703,7 @@ impl<'g> AStar<'g> {
             cells.push(self.grid.cell(i));
         }
         cells.reverse();
-        Ok(Some(Route {
-            cells,
-            length: Length::new(s as u64, d as u64),
-        }))
+        Ok(Some(Length::new(s as u64, d as u64)))
     }
 
     /// Only the length of the shortest path (no path reconstruction).

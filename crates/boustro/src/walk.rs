@@ -3,10 +3,10 @@
 use crate::plan::PlanError;
 use boustro_astar::{AStar, Heuristic};
 use boustro_decompose::Segments;
-use boustro_grid::line::{line_walk, supercover};
+use boustro_grid::line::{supercover, walk_line};
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
-use boustro_sequence::{Order, entry, sweep};
+use boustro_sequence::{Direction, Order, entry};
 
 /// How a planner joins the end of one sweep to the start of the next.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,12 +21,14 @@ pub enum TransitionPolicy {
     Straight,
 }
 
-/// Transitions made with a reusable A* searcher.
+/// Transitions made with a reusable A* searcher and reusable cell buffers.
 pub(crate) struct Transitions<'g> {
     grid: &'g Grid,
     conn: Connectivity,
     search: Option<AStar<'g>>,
     heuristic: Heuristic,
+    /// The orthogonal chain of the last line walked (reused).
+    chain: Vec<Cell>,
 }
 
 impl<'g> Transitions<'g> {
@@ -36,45 +38,105 @@ impl<'g> Transitions<'g> {
             conn,
             search: None,
             heuristic,
+            chain: Vec::new(),
         }
     }
 
-    fn astar(&mut self, from: Cell, to: Cell) -> Result<Vec<Cell>, PlanError> {
+    fn astar(&mut self, from: Cell, to: Cell, cells: &mut Vec<Cell>) -> Result<(), PlanError> {
         let (grid, conn, heuristic) = (self.grid, self.conn, self.heuristic);
         let search = self
             .search
             .get_or_insert_with(|| AStar::new(grid, conn).with_heuristic(heuristic));
-        match search.route(from, to) {
-            Ok(Some(r)) => Ok(r.cells),
+        match search.route_into(from, to, cells) {
+            Ok(Some(_)) => Ok(()),
             _ => Err(PlanError::Disconnected { from, to }),
         }
     }
 
-    /// The cells and kind of a transition from `from` to `to` (both free), `None` if
-    /// they are the same cell.
-    pub(crate) fn make(
+    /// The kind of a transition from `from` to `to` (both free), its cells written into
+    /// `cells`; `None` if they are the same cell.
+    pub(crate) fn make_into(
         &mut self,
         from: Cell,
         to: Cell,
         policy: TransitionPolicy,
-    ) -> Result<Option<(TransitionKind, Vec<Cell>)>, PlanError> {
+        cells: &mut Vec<Cell>,
+    ) -> Result<Option<TransitionKind>, PlanError> {
+        cells.clear();
         if from == to {
             return Ok(None);
         }
         if self.grid.can_step(from, to, self.conn) {
-            return Ok(Some((TransitionKind::Adjacent, vec![from, to])));
+            cells.extend_from_slice(&[from, to]);
+            return Ok(Some(TransitionKind::Adjacent));
         }
         Ok(Some(match policy {
-            TransitionPolicy::Paper => match line_walk(self.grid, from, to, self.conn) {
-                Some(cells) => (TransitionKind::Direct, cells),
-                None => (TransitionKind::AStar, self.astar(from, to)?),
-            },
-            TransitionPolicy::AStar => (TransitionKind::AStar, self.astar(from, to)?),
+            TransitionPolicy::Paper => {
+                if line_walk_into(self.grid, from, to, self.conn, &mut self.chain, cells) {
+                    TransitionKind::Direct
+                } else {
+                    self.astar(from, to, cells)?;
+                    TransitionKind::AStar
+                }
+            }
+            TransitionPolicy::AStar => {
+                self.astar(from, to, cells)?;
+                TransitionKind::AStar
+            }
             TransitionPolicy::Straight => {
-                (TransitionKind::Straight, straight_walk(from, to, self.conn))
+                cells.extend(straight_walk(from, to, self.conn));
+                TransitionKind::Straight
             }
         }))
     }
+}
+
+/// [`boustro_grid::line::line_walk`] without allocating: the same walk written into
+/// `walk` (with `chain` as scratch space), or false (and `walk` empty) if the line
+/// touches a blocked cell. Checked against `line_walk` by a property test.
+fn line_walk_into(
+    grid: &Grid,
+    a: Cell,
+    b: Cell,
+    conn: Connectivity,
+    chain: &mut Vec<Cell>,
+    walk: &mut Vec<Cell>,
+) -> bool {
+    walk.clear();
+    chain.clear();
+    // the supercover's cells, all free, as a chain of orthogonal steps: at a corner
+    // crossing the second side cell (diagonal to the first) is dropped
+    let free = walk_line(a, b, |c| {
+        if !grid.is_free(c) {
+            return false;
+        }
+        if chain.last().is_none_or(|&last| last.manhattan(c) == 1) {
+            chain.push(c);
+        }
+        true
+    });
+    if !free {
+        chain.clear();
+        return false;
+    }
+    if conn == Connectivity::Four {
+        walk.extend_from_slice(chain);
+        return true;
+    }
+    let mut i = 0;
+    while i < chain.len() {
+        let here = chain[i];
+        walk.push(here);
+        if i + 2 < chain.len() {
+            let two = chain[i + 2];
+            if here.chebyshev(two) == 1 && grid.can_step(here, two, conn) {
+                i += 2;
+                continue;
+            }
+        }
+        i += 1;
+    }
+    true
 }
 
 /// The straight line from `from` to `to` walked cell by cell, obstacles or not: the
@@ -123,21 +185,65 @@ pub fn build_walk(
     return_home: bool,
 ) -> Result<CoveragePath, PlanError> {
     let mut path = CoveragePath::new(start, conn);
+    // room for every sweep and a few steps per transition, so the walk is not regrown
+    let swept: usize = order
+        .visits
+        .iter()
+        .filter_map(|v| segments.get(v.segment))
+        .map(|s| s.len() as usize)
+        .sum();
+    path.cells.reserve(swept + 4 * order.visits.len() + 1);
+    path.legs.reserve(2 * order.visits.len() + 1);
     let mut moves = Transitions::new(grid, conn, heuristic);
+    let mut cells: Vec<Cell> = Vec::new();
     for v in &order.visits {
         let Some(seg) = segments.get(v.segment) else {
             continue;
         };
         let to = entry(seg, v.direction);
-        if let Some((kind, cells)) = moves.make(path.end(), to, policy)? {
+        if let Some(kind) = moves.make_into(path.end(), to, policy, &mut cells)? {
             path.push_leg(LegKind::Transition { kind }, &cells);
         }
-        path.push_leg(LegKind::Sweep { segment: seg.id }, &sweep(seg, v.direction));
+        cells.clear();
+        match v.direction {
+            Direction::Normal => cells.extend(seg.cells()),
+            Direction::Reverse => cells.extend(seg.cells().rev()),
+        }
+        path.push_leg(LegKind::Sweep { segment: seg.id }, &cells);
     }
     if return_home {
-        if let Some((kind, cells)) = moves.make(path.end(), start, policy)? {
+        if let Some(kind) = moves.make_into(path.end(), start, policy, &mut cells)? {
             path.push_leg(LegKind::Transition { kind }, &cells);
         }
     }
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use boustro_grid::line::line_walk;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn line_walk_into_equals_line_walk(rows in 1u32..16, cols in 1u32..16, seed in any::<u64>(),
+                                           a in any::<u32>(), b in any::<u32>()) {
+            let mut g = Grid::new(rows, cols);
+            let mut x = seed | 1;
+            for i in 0..g.len() {
+                x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+                g.set_free(g.cell(i), x % 6 != 0);
+            }
+            let n = g.len() as u32;
+            let (a, b) = (g.cell((a % n) as usize), g.cell((b % n) as usize));
+            let (mut chain, mut walk) = (vec![Cell::new(9, 9)], vec![Cell::new(9, 9)]);
+            for conn in [Connectivity::Four, Connectivity::Eight] {
+                let want = line_walk(&g, a, b, conn);
+                let got = line_walk_into(&g, a, b, conn, &mut chain, &mut walk);
+                prop_assert_eq!(got, want.is_some());
+                prop_assert_eq!(walk.clone(), want.unwrap_or_default());
+            }
+        }
+    }
 }

@@ -1,4 +1,6 @@
-//! A static k-d tree over segment end points with deletion, for nearest-entry queries.
+//! A static k-d tree over segment end points with deletion, for nearest-entry queries: the
+//! first index of the greedy, kept as a second exact implementation to test the bucket
+//! grid ([`crate::EndpointIndex`]) against.
 
 use crate::{Direction, Visit};
 use boustro_decompose::Segment;
@@ -22,7 +24,8 @@ impl Point {
     }
 }
 
-/// Nearest-entry queries over the end points of a set of segments, with deletion.
+/// Nearest-entry queries over the end points of a set of segments, with deletion, on a
+/// k-d tree (same answers as [`crate::EndpointIndex`], slower on large maps).
 ///
 /// The points are laid out as an implicit k-d tree (the node of range `lo..hi` is its
 /// middle element, split alternately by row and column); `live[mid]` counts the live
@@ -31,9 +34,9 @@ impl Point {
 /// ```
 /// use boustro_decompose::Segment;
 /// use boustro_grid::Cell;
-/// use boustro_sequence::{Direction, EndpointIndex, Visit};
+/// use boustro_sequence::{Direction, KdEndpointIndex, Visit};
 /// let segs = [Segment { id: 1, row: 0, start: 0, end: 4 }, Segment { id: 2, row: 3, start: 1, end: 2 }];
-/// let mut idx = EndpointIndex::new(segs.iter());
+/// let mut idx = KdEndpointIndex::new(segs.iter());
 /// assert_eq!(idx.nearest(Cell::new(0, 5)), Some(Visit { segment: 1, direction: Direction::Reverse }));
 /// idx.remove_segment(1);
 /// assert_eq!(idx.nearest(Cell::new(0, 5)), Some(Visit { segment: 2, direction: Direction::Reverse }));
@@ -41,7 +44,7 @@ impl Point {
 /// assert_eq!(idx.nearest(Cell::new(0, 5)), None);
 /// ```
 #[derive(Clone, Debug)]
-pub struct EndpointIndex {
+pub struct KdEndpointIndex {
     points: Vec<Point>,
     live: Vec<u32>,
     alive: Vec<bool>,
@@ -52,7 +55,7 @@ pub struct EndpointIndex {
 
 const NONE: u32 = u32::MAX;
 
-impl EndpointIndex {
+impl KdEndpointIndex {
     /// Index both end points of each segment (one point for a one-cell segment).
     pub fn new<'a>(segments: impl Iterator<Item = &'a Segment>) -> Self {
         let mut points = Vec::new();
@@ -84,7 +87,7 @@ impl EndpointIndex {
         for (i, p) in points.iter().enumerate() {
             slots[p.segment as usize][usize::from(p.reverse)] = i as u32;
         }
-        EndpointIndex {
+        KdEndpointIndex {
             points,
             live,
             alive: vec![true; n],

@@ -13,21 +13,26 @@
 //!   full `N x N x 4` table for small maps (tests, figures). The greedy never needs the
 //!   table.
 //! - **The greedy is not quadratic.** The "nearest unvisited entry" query runs on
-//!   [`EndpointIndex`], a static k-d tree over all segment end points with per-subtree
-//!   live counts, so deleting a visited segment is O(log N) and empty regions are pruned.
-//!   The whole greedy is O(N log N) in practice instead of O(N^2).
+//!   [`EndpointIndex`], a bucket grid over all segment end points searched in growing
+//!   rings (exact for Euclidean distance: it stops when the next ring cannot hold a
+//!   nearer point), with superblock live counts to skip emptied regions; deleting a
+//!   visited segment is O(1). The greedy's next entry is nearly always a few cells away,
+//!   so a query looks at a few buckets, and the whole greedy is close to linear instead
+//!   of O(N^2). [`KdEndpointIndex`] (a k-d tree with deletion) gives the same answers.
 //! - **Deterministic ties.** Among entries at the same distance the lowest segment id
 //!   wins, then normal before reverse. Distances are compared exactly as squared
 //!   integers, so ties are real ties, not rounding accidents.
 #![deny(missing_docs)]
 
+mod buckets;
 mod kdtree;
 
 use boustro_decompose::{Segment, Segments};
 use boustro_grid::Cell;
 use serde::{Deserialize, Serialize};
 
-pub use kdtree::EndpointIndex;
+pub use buckets::EndpointIndex;
+pub use kdtree::KdEndpointIndex;
 
 /// The direction a segment is swept in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -304,6 +309,75 @@ mod tests {
             prop_assert_eq!(&a, &b);
             prop_assert_eq!(a.visits.len(), segs.iter().filter(|s| keep(s)).count());
         }
+    }
+
+    proptest! {
+        #[test]
+        fn bucket_index_equals_kd_tree(rows in 1u32..60, cols in 1u32..200, seed in any::<u64>(),
+                                       queries in proptest::collection::vec((0u32..260, 0u32..260, any::<u32>()), 1..120)) {
+            let mut g = Grid::new(rows, cols);
+            let mut x = seed | 1;
+            for i in 0..g.len() {
+                x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+                g.set_free(g.cell(i), x % 3 != 0);
+            }
+            let segs = decompose(&g);
+            let keep = |s: &Segment| s.id % 4 != 0;
+            let mut fast = EndpointIndex::new(segs.iter().filter(|s| keep(s)));
+            let mut kd = KdEndpointIndex::new(segs.iter().filter(|s| keep(s)));
+            for (r, c, del) in queries {
+                // queries anywhere, also outside the map
+                let at = Cell::new(r, c);
+                let (a, b) = (fast.nearest(at), kd.nearest(at));
+                prop_assert_eq!(a, b, "at {}", at);
+                // remove the answer or some other segment
+                let id = match a {
+                    Some(v) if del % 3 != 0 => v.segment,
+                    _ => del % (segs.len() as u32 + 2),
+                };
+                fast.remove_segment(id);
+                kd.remove_segment(id);
+                prop_assert_eq!(fast.live_segments(), kd.live_segments());
+            }
+        }
+    }
+
+    #[test]
+    fn bucket_index_long_jumps() {
+        // two clusters far apart on a large map: the search must reach the far one
+        // through the superblocks
+        let segs = [
+            Segment {
+                id: 1,
+                row: 0,
+                start: 0,
+                end: 1,
+            },
+            Segment {
+                id: 2,
+                row: 5000,
+                start: 7000,
+                end: 7000,
+            },
+            Segment {
+                id: 3,
+                row: 4000,
+                start: 9000,
+                end: 9001,
+            },
+        ];
+        let mut fast = EndpointIndex::new(segs.iter());
+        let mut kd = KdEndpointIndex::new(segs.iter());
+        for (at, remove) in [
+            (Cell::new(0, 2), 1),
+            (Cell::new(0, 2), 3),
+            (Cell::new(9999, 0), 2),
+        ] {
+            assert_eq!(fast.nearest(at), kd.nearest(at));
+            fast.remove_segment(remove);
+            kd.remove_segment(remove);
+        }
+        assert_eq!(fast.nearest(Cell::new(1, 1)), None);
     }
 
     #[test]
