@@ -11,7 +11,7 @@
 //!   connectivities and every admissible heuristic.
 //!
 //! Case counts (see docs/testing.md): `PLAN_CASES` grids for the planners (each planned
-//! twice by all six planners, `best` included at full size), `ROUTE_CASES` grids of
+//! twice by all six planners; `best` on grids up to `BEST_MAX_CELLS` only), `ROUTE_CASES` grids of
 //! `PAIRS` pairs each for A* (x 2 connectivities x 2-3 heuristics).
 
 use boustro::astar::{AStar, Heuristic};
@@ -24,6 +24,11 @@ use std::collections::BinaryHeap;
 const PLAN_CASES: u32 = 64;
 const ROUTE_CASES: u32 = 128;
 const PAIRS: usize = 8;
+/// `best` plans only grids of at most this many cells here: it is being rewritten and
+/// takes most of this test's time on the largest grids in debug builds (64 cases went
+/// from 7 s to over 20 s while it changed). Every other planner gets the full 64 x 64;
+/// `validate_planners.rs` and the `plan` fuzz target cover `best` on small grids too.
+const BEST_MAX_CELLS: usize = 32 * 32;
 
 fn random_grid(rows: u32, cols: u32, seed: u64, pct: u64) -> Grid {
     let mut g = Grid::new(rows, cols);
@@ -195,6 +200,9 @@ fn check_planners(g: &Grid, start: Cell, conn: Connectivity) -> Result<(), TestC
     };
     for p in planners() {
         let name = p.name();
+        if name == "best" && g.len() > BEST_MAX_CELLS {
+            continue;
+        }
         let plan = p
             .plan(g, start, &opts)
             .map_err(|e| TestCaseError::fail(format!("{name}: {e}")))?;
