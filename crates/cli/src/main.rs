@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod batch;
 mod files;
 mod robot;
 
@@ -23,6 +24,10 @@ const EXAMPLES_PLAN: &str = "Examples:
   boustro plan ../shared/maps/ros/turtlebot3/map.yaml --tool-size 0.3 --png out.png
   boustro plan map.yaml --tool-size 0.3 --inflate 0.1 --waypoints turns --ros-path path.yaml --csv path.csv
   boustro plan floor.png --resolution 0.05 --tool-size 0.25 --json plan.json --export-grid planned.map";
+
+const EXAMPLES_BATCH: &str = "Examples:
+  boustro batch maps/h1.map maps/h2.map maps/h3.map
+  boustro batch maps/*.map --planner best --jobs 2 --out plans/";
 
 const EXAMPLES_ROUTE: &str = "Examples:
   boustro route maps/h3.map --from 0,0 --to 49,49
@@ -58,6 +63,9 @@ enum Command {
         #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
         max_cells: u64,
     },
+    /// Plan many maps in parallel: one JSON plan per map and a summary table.
+    #[command(after_help = EXAMPLES_BATCH)]
+    Batch(Box<batch::BatchArgs>),
     /// List the planners.
     Planners,
 }
@@ -220,6 +228,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Plan(args) => cmd_plan(*args),
         Command::Route(args) => cmd_route(args),
         Command::Stats { maps, max_cells } => cmd_stats(&maps, max_cells),
+        Command::Batch(args) => batch::cmd_batch(*args),
         Command::Planners => {
             for p in boustro::planners() {
                 println!("{:<16} {}", p.name(), p.description());
