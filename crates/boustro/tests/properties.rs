@@ -100,9 +100,18 @@ fn reachable(g: &Grid, start: Cell, conn: Connectivity) -> Vec<bool> {
 /// Plain Dijkstra: the shortest length as (straight steps, diagonal steps), ordered by
 /// `straight + diagonal * sqrt(2)`; `None` if `to` cannot be reached.
 fn dijkstra(g: &Grid, from: Cell, to: Cell, conn: Connectivity) -> Option<(u64, u64)> {
-    #[derive(PartialEq, PartialOrd)]
     struct Cost(f64);
+    impl PartialEq for Cost {
+        fn eq(&self, o: &Self) -> bool {
+            self.cmp(o).is_eq()
+        }
+    }
     impl Eq for Cost {}
+    impl PartialOrd for Cost {
+        fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(o))
+        }
+    }
     impl Ord for Cost {
         fn cmp(&self, o: &Self) -> std::cmp::Ordering {
             self.0.total_cmp(&o.0)
