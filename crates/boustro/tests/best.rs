@@ -441,3 +441,31 @@ fn targets_met_on_mazes_and_fewer_turns() {
         rb.length_over_lower_bound
     );
 }
+
+#[test]
+#[ignore = "prints the turn-weight curve; run with --release --ignored --nocapture"]
+fn curve() {
+    let mut cases: Vec<Case> = generated(&[2])
+        .into_iter()
+        .filter(|c| !c.name.starts_with("tree"))
+        .collect();
+    let h3 = read_map(&repo().join("maps/h3.map"), ReadOptions::default()).unwrap();
+    cases.insert(0, case("h3".into(), h3, Target::None));
+    println!("| map | W = 0 | W = 0.25 | W = 0.5 | W = 1 | W = 2 | W = 4 |");
+    println!("|---|---|---|---|---|---|---|");
+    for c in &cases {
+        let mut row = format!("| {} |", c.name);
+        for w in [0.0, 0.25, 0.5, 1.0, 2.0, 4.0] {
+            let opts = PlanOptions {
+                turn_weight: w,
+                ..PlanOptions::default()
+            };
+            let (_, r, _) = run("best", c, &opts);
+            row.push_str(&format!(
+                " {:.3} / {} |",
+                r.length_over_lower_bound, r.turns
+            ));
+        }
+        println!("{row}");
+    }
+}
