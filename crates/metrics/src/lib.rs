@@ -59,6 +59,8 @@ pub struct BadStep {
 pub struct Validation {
     /// The walk does not begin at the path's start cell.
     pub wrong_start: bool,
+    /// The start cell is outside the map or an obstacle.
+    pub start_blocked: bool,
     /// Moves to a cell that is not a neighbour (including standing still, and diagonal
     /// moves under four-connectivity).
     pub jumps: Vec<BadStep>,
@@ -85,6 +87,7 @@ impl Validation {
     /// and its reported length is the walked length.
     pub fn is_valid(&self) -> bool {
         !self.wrong_start
+            && !self.start_blocked
             && self.jumps.is_empty()
             && self.obstacle_entries.is_empty()
             && self.corner_cuts.is_empty()
@@ -106,6 +109,9 @@ impl Validation {
             );
         }
         let mut parts = Vec::new();
+        if self.start_blocked {
+            parts.push("the start is not a free cell of the map".to_string());
+        }
         if self.wrong_start {
             parts.push("walk does not begin at the start".to_string());
         }
@@ -189,6 +195,7 @@ pub fn validate(grid: &Grid, path: &CoveragePath, reported_length: f64) -> Valid
     let cells = &path.cells;
     let mut v = Validation {
         wrong_start: cells.first() != Some(&path.start),
+        start_blocked: !grid.is_free(path.start),
         reported_length,
         ..Validation::default()
     };
@@ -475,6 +482,14 @@ mod tests {
         assert!(v.wrong_start && !v.length_matches());
         assert_eq!(v.missed_count, 8 - 2);
         assert!(v.summary().starts_with("invalid:"));
+    }
+
+    #[test]
+    fn a_walk_standing_on_an_obstacle_is_invalid() {
+        let g = Grid::from_ascii(".#").unwrap();
+        let p = path(Cell::new(0, 1), &[(0, 1)], Connectivity::Eight);
+        let v = validate(&g, &p, 0.0);
+        assert!(v.start_blocked && !v.is_valid(), "{}", v.summary());
     }
 
     #[test]
