@@ -21,6 +21,9 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
+    /// Compare paper and best with the coverage planners of rust_robotics_planning on
+    /// H1-H3, the shared maps and a generated family; write docs/planners.md.
+    Compare,
 }
 
 fn main() -> ExitCode {
@@ -55,6 +58,28 @@ fn run(cli: Cli) -> Result<()> {
                     "wrote docs/reproduction.md and docs/figures/h1.svg, h2.svg, h3.svg in {:.0} ms",
                     t.elapsed().as_secs_f64() * 1e3
                 );
+            }
+        }
+        Command::Compare => {
+            // the peers are dev-dependencies of boustro-benchmarks: run its example
+            let out = root.join("docs/planners.md");
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let status = std::process::Command::new(cargo)
+                .current_dir(&root)
+                .args([
+                    "run",
+                    "--release",
+                    "-p",
+                    "boustro-benchmarks",
+                    "--example",
+                    "compare",
+                    "--",
+                    "--out",
+                ])
+                .arg(&out)
+                .status()?;
+            if !status.success() {
+                anyhow::bail!("the compare example failed ({status})");
             }
         }
     }
