@@ -125,6 +125,11 @@ struct PlanArgs {
     /// Walk back to the start at the end.
     #[arg(long)]
     return_home: bool,
+    /// For `--planner best`: cost of one turn in cell lengths (cost = length + W x turns);
+    /// 0 keeps the shortest walk, preferring one with fewer turns than `paper` when it is
+    /// at most 5 % longer.
+    #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_turn_weight)]
+    turn_weight: f64,
     /// Write the plan as JSON (one map only).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -163,6 +168,15 @@ struct RouteArgs {
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
     max_cells: u64,
+}
+
+fn parse_turn_weight(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(w) if w.is_finite() && w >= 0.0 => Ok(w),
+        _ => Err(format!(
+            "expected a number of at least 0 (for example 0.5), found {text:?}"
+        )),
+    }
 }
 
 fn parse_cell(text: &str) -> Result<Cell, String> {
@@ -271,7 +285,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         connectivity: args.connectivity.into(),
         return_home: args.return_home,
         heuristic: args.heuristic.into(),
-        ..PlanOptions::default()
+        turn_weight: args.turn_weight,
     };
     let mut rows = Vec::new();
     for map in &args.maps {

@@ -336,3 +336,32 @@ fn failed_route_keeps_an_earlier_output_file() {
     assert_eq!(std::fs::read_to_string(&json).unwrap(), "precious");
     assert!(temporaries(&dir).is_empty());
 }
+
+#[test]
+fn turn_weight_reaches_the_best_planner() {
+    let turns = |w: &str| -> u64 {
+        let o = boustro(&[
+            "plan",
+            "maps/h3.map",
+            "--planner",
+            "best",
+            "--turn-weight",
+            w,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = stdout(&o);
+        assert!(out.contains("validator   valid"), "{out}");
+        let line = out.lines().find(|l| l.starts_with("coverage")).unwrap();
+        line.split(", ")
+            .find_map(|p| p.strip_suffix(" turns"))
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap()
+    };
+    assert!(turns("4") <= turns("0.5"));
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--turn-weight", "abc"]),
+        "expected a number",
+    );
+}
