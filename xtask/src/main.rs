@@ -3,6 +3,9 @@
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+use std::time::Duration;
+
+mod scaling;
 
 /// Project automation for Boustro.
 #[derive(Parser, Debug)]
@@ -24,6 +27,30 @@ enum Command {
     /// Compare paper and best with the coverage planners of rust_robotics_planning on
     /// H1-H3, the shared maps and a generated family; write docs/planners.md.
     Compare,
+    /// Measure planning time and peak memory from 50x50 to 2000x2000 random maps and the
+    /// shared maze512-32-9, for the paper and best planners; write docs/performance.md.
+    /// Takes minutes; timings depend on the machine, so CI does not run it.
+    Scaling {
+        /// Runs per map and planner (the median is reported).
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        /// Stop a run after this many seconds and skip the planner on larger maps.
+        #[arg(long, default_value_t = 120.0)]
+        cap: f64,
+        /// Do not repeat a first run that takes longer than this many seconds.
+        #[arg(long, default_value_t = 5.0)]
+        slow: f64,
+    },
+    /// One measured plan, for `scaling` (prints one line; run in a child process).
+    #[command(hide = true)]
+    ScalingRun {
+        /// `random:SIDE` or `file:PATH`.
+        #[arg(long)]
+        case: String,
+        /// The planner.
+        #[arg(long)]
+        planner: String,
+    },
 }
 
 fn main() -> ExitCode {
@@ -81,6 +108,26 @@ fn run(cli: Cli) -> Result<()> {
             if !status.success() {
                 anyhow::bail!("the compare example failed ({status})");
             }
+        }
+        Command::Scaling { runs, cap, slow } => {
+            let shared = std::env::var_os("BOUSTRO_SHARED_MAPS")
+                .map(std::path::PathBuf::from)
+                .unwrap_or_else(|| root.join("../shared/maps"));
+            let settings = scaling::Settings {
+                runs,
+                cap: Duration::from_secs_f64(cap),
+                slow: Duration::from_secs_f64(slow),
+                shared_maps: shared.is_dir().then_some(shared),
+            };
+            let doc = scaling::run(&root, &settings)?;
+            print!("{doc}");
+            eprintln!("wrote docs/performance.md");
+        }
+        Command::ScalingRun { case, planner } => {
+            println!(
+                "{}",
+                scaling::run_one(&scaling::Case::parse(&case)?, &planner)?
+            );
         }
     }
     Ok(())

@@ -242,6 +242,10 @@ const BUCKETS_PER_UNIT: f64 = 32.0;
 /// of `f` above the current bucket, more than the `2 sqrt(2)` by which `f` can grow in
 /// one expansion under a consistent heuristic.
 const RING: usize = 256;
+const _: () = assert!(
+    RING >= 64 && RING % 64 == 0,
+    "the ring's occupancy is whole words"
+);
 
 /// The open list: a bucket queue on `f` in front of a small exact heap.
 ///
