@@ -71,15 +71,17 @@ pub fn fmt_time(d: std::time::Duration) -> String {
     }
 }
 
-/// The median wall-clock time of running `f`: once to warm up, then repeated until about
-/// `budget` has passed (at least 3 and at most 1001 runs).
-pub fn median_time<T>(
-    budget: std::time::Duration,
-    mut f: impl FnMut() -> T,
-) -> std::time::Duration {
+/// Run `f` and time it: the result of the first run, and the median wall-clock time.
+/// When the first run took less than `budget`, `f` is repeated until about `budget` has
+/// passed (an odd number of runs, at most 1001) and the median is taken; a slow `f` is
+/// timed by its single run.
+pub fn timed<T>(budget: std::time::Duration, mut f: impl FnMut() -> T) -> (T, std::time::Duration) {
     let t = std::time::Instant::now();
-    std::hint::black_box(f());
+    let first_result = f();
     let first = t.elapsed().max(std::time::Duration::from_nanos(1));
+    if first >= budget {
+        return (first_result, first);
+    }
     let runs = ((budget.as_secs_f64() / first.as_secs_f64()) as usize).clamp(3, 1001) | 1;
     let mut times: Vec<std::time::Duration> = (0..runs)
         .map(|_| {
@@ -89,5 +91,5 @@ pub fn median_time<T>(
         })
         .collect();
     times.sort();
-    times[times.len() / 2]
+    (first_result, times[times.len() / 2])
 }

@@ -223,12 +223,10 @@ pub fn run_in(root: &Path, pool: &rayon::ThreadPool) -> Result<Reproduction> {
         jobs.par_iter()
             .map(|&(m, planner)| {
                 let (paper, grid, start) = &maps[m];
-                let plan = planner
-                    .plan(grid, *start, &opts)
-                    .with_context(|| format!("{} {}", paper.name, planner.name()))?;
-                let time = crate::median_time(Duration::from_millis(15), || {
+                let (plan, time) = crate::timed(Duration::from_millis(15), || {
                     planner.plan(grid, *start, &opts)
                 });
+                let plan = plan.with_context(|| format!("{} {}", paper.name, planner.name()))?;
                 let report = Report::new(grid, &plan.path);
                 let validation = validate(grid, &plan.path, plan.length());
                 Ok(PlannerResult {
