@@ -3,7 +3,7 @@
 use crate::plan::PlanError;
 use boustro_astar::{AStar, Heuristic};
 use boustro_decompose::Segments;
-use boustro_grid::line::{supercover, walk_line};
+use boustro_grid::line::line_walk_into;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
 use boustro_sequence::{Direction, Order, entry};
@@ -72,7 +72,15 @@ impl<'g> Transitions<'g> {
         }
         Ok(Some(match policy {
             TransitionPolicy::Paper => {
-                if line_walk_into(self.grid, from, to, self.conn, &mut self.chain, cells) {
+                if line_walk_into(
+                    self.grid,
+                    from,
+                    to,
+                    self.conn,
+                    Some(self.grid),
+                    &mut self.chain,
+                    cells,
+                ) {
                     TransitionKind::Direct
                 } else {
                     self.astar(from, to, cells)?;
@@ -84,85 +92,21 @@ impl<'g> Transitions<'g> {
                 TransitionKind::AStar
             }
             TransitionPolicy::Straight => {
-                cells.extend(straight_walk(from, to, self.conn));
+                let mut walk = Vec::new();
+                line_walk_into(
+                    self.grid,
+                    from,
+                    to,
+                    self.conn,
+                    None,
+                    &mut self.chain,
+                    &mut walk,
+                );
+                cells.extend(walk);
                 TransitionKind::Straight
             }
         }))
     }
-}
-
-/// [`boustro_grid::line::line_walk`] without allocating: the same walk written into
-/// `walk` (with `chain` as scratch space), or false (and `walk` empty) if the line
-/// touches a blocked cell. Checked against `line_walk` by a property test.
-fn line_walk_into(
-    grid: &Grid,
-    a: Cell,
-    b: Cell,
-    conn: Connectivity,
-    chain: &mut Vec<Cell>,
-    walk: &mut Vec<Cell>,
-) -> bool {
-    walk.clear();
-    chain.clear();
-    // the supercover's cells, all free, as a chain of orthogonal steps: at a corner
-    // crossing the second side cell (diagonal to the first) is dropped
-    let free = walk_line(a, b, |c| {
-        if !grid.is_free(c) {
-            return false;
-        }
-        if chain.last().is_none_or(|&last| last.manhattan(c) == 1) {
-            chain.push(c);
-        }
-        true
-    });
-    if !free {
-        chain.clear();
-        return false;
-    }
-    if conn == Connectivity::Four {
-        walk.extend_from_slice(chain);
-        return true;
-    }
-    let mut i = 0;
-    while i < chain.len() {
-        let here = chain[i];
-        walk.push(here);
-        if i + 2 < chain.len() {
-            let two = chain[i + 2];
-            if here.chebyshev(two) == 1 && grid.can_step(here, two, conn) {
-                i += 2;
-                continue;
-            }
-        }
-        i += 1;
-    }
-    true
-}
-
-/// The straight line from `from` to `to` walked cell by cell, obstacles or not: the
-/// supercover's orthogonal chain, with a row move and a column move merged into one
-/// diagonal move under eight-connectivity.
-fn straight_walk(from: Cell, to: Cell, conn: Connectivity) -> Vec<Cell> {
-    let mut chain: Vec<Cell> = Vec::new();
-    for c in supercover(from, to) {
-        if chain.last().is_none_or(|&l| l.manhattan(c) == 1) {
-            chain.push(c);
-        }
-    }
-    if conn == Connectivity::Four {
-        return chain;
-    }
-    let mut walk = Vec::with_capacity(chain.len());
-    let mut i = 0;
-    while i < chain.len() {
-        walk.push(chain[i]);
-        i += if i + 2 < chain.len() && chain[i].chebyshev(chain[i + 2]) == 1 {
-            2
-        } else {
-            1
-        };
-    }
-    walk
 }
 
 /// Build the walk for a visiting order: from `start`, for each visit a transition to its
@@ -217,33 +161,4 @@ pub fn build_walk(
         }
     }
     Ok(path)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use boustro_grid::line::line_walk;
-    use proptest::prelude::*;
-
-    proptest! {
-        #[test]
-        fn line_walk_into_equals_line_walk(rows in 1u32..16, cols in 1u32..16, seed in any::<u64>(),
-                                           a in any::<u32>(), b in any::<u32>()) {
-            let mut g = Grid::new(rows, cols);
-            let mut x = seed | 1;
-            for i in 0..g.len() {
-                x ^= x << 13; x ^= x >> 7; x ^= x << 17;
-                g.set_free(g.cell(i), x % 6 != 0);
-            }
-            let n = g.len() as u32;
-            let (a, b) = (g.cell((a % n) as usize), g.cell((b % n) as usize));
-            let (mut chain, mut walk) = (vec![Cell::new(9, 9)], vec![Cell::new(9, 9)]);
-            for conn in [Connectivity::Four, Connectivity::Eight] {
-                let want = line_walk(&g, a, b, conn);
-                let got = line_walk_into(&g, a, b, conn, &mut chain, &mut walk);
-                prop_assert_eq!(got, want.is_some());
-                prop_assert_eq!(walk.clone(), want.unwrap_or_default());
-            }
-        }
-    }
 }

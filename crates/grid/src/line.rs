@@ -99,37 +99,70 @@ pub fn line_of_sight(grid: &Grid, a: Cell, b: Cell) -> bool {
 /// assert_eq!(w.last(), Some(&Cell::new(1, 3)));
 /// ```
 pub fn line_walk(grid: &Grid, a: Cell, b: Cell, conn: Connectivity) -> Option<Vec<Cell>> {
-    let cover = supercover(a, b);
-    if !cover.iter().all(|&c| grid.is_free(c)) {
-        return None;
-    }
-    // Turn the supercover into a chain of orthogonal steps: at a corner crossing keep the
-    // first side cell (reached by the column move) and drop the second, which is diagonal
-    // to it; the diagonal cell after them is again one orthogonal step away.
-    let mut chain: Vec<Cell> = Vec::with_capacity(cover.len());
-    for c in cover {
+    let (mut chain, mut walk) = (Vec::new(), Vec::new());
+    line_walk_into(grid, a, b, conn, Some(grid), &mut chain, &mut walk).then_some(walk)
+}
+
+/// The walk of [`line_walk`] without allocating: written into `walk`, with `chain` as
+/// scratch space. With `blocked_by: Some(grid)` the line must be free (returns false and
+/// leaves `walk` empty otherwise); with `None` it is walked whatever it crosses, and a row
+/// move and a column move are merged into a diagonal whenever they are consecutive (a
+/// baseline's "straight transition", whose collisions the metrics count).
+///
+/// ```
+/// use boustro_grid::{line::line_walk_into, Cell, Connectivity, Grid};
+/// let g = Grid::from_ascii("...\n.#.\n...").unwrap();
+/// let (mut chain, mut walk) = (Vec::new(), Vec::new());
+/// assert!(!line_walk_into(&g, Cell::new(0, 0), Cell::new(2, 2), Connectivity::Eight, Some(&g), &mut chain, &mut walk));
+/// assert!(line_walk_into(&g, Cell::new(0, 0), Cell::new(2, 2), Connectivity::Eight, None, &mut chain, &mut walk));
+/// assert_eq!(walk, vec![Cell::new(0, 0), Cell::new(1, 1), Cell::new(2, 2)]);
+/// ```
+pub fn line_walk_into(
+    grid: &Grid,
+    a: Cell,
+    b: Cell,
+    conn: Connectivity,
+    blocked_by: Option<&Grid>,
+    chain: &mut Vec<Cell>,
+    walk: &mut Vec<Cell>,
+) -> bool {
+    walk.clear();
+    chain.clear();
+    // The supercover as a chain of orthogonal steps: at a corner crossing keep the first
+    // side cell (reached by the column move) and drop the second, which is diagonal to
+    // it; the diagonal cell after them is again one orthogonal step away.
+    let free = walk_line(a, b, |c| {
+        if blocked_by.is_some_and(|g| !g.is_free(c)) {
+            return false;
+        }
         if chain.last().is_none_or(|&last| last.manhattan(c) == 1) {
             chain.push(c);
         }
+        true
+    });
+    if !free {
+        chain.clear();
+        return false;
     }
     if conn == Connectivity::Four {
-        return Some(chain);
+        walk.extend_from_slice(chain);
+        return true;
     }
-    let mut walk = Vec::with_capacity(chain.len());
     let mut i = 0;
     while i < chain.len() {
         let here = chain[i];
         walk.push(here);
         if i + 2 < chain.len() {
             let two = chain[i + 2];
-            if here.chebyshev(two) == 1 && grid.can_step(here, two, conn) {
+            let legal = blocked_by.is_none() || grid.can_step(here, two, conn);
+            if here.chebyshev(two) == 1 && legal {
                 i += 2;
                 continue;
             }
         }
         i += 1;
     }
-    Some(walk)
+    true
 }
 
 #[cfg(test)]
@@ -180,6 +213,37 @@ mod tests {
                     let cell = Cell::new(r, c);
                     prop_assert_eq!(cover.contains(&cell), brute_force_touches(a, b, cell), "cell {}", cell);
                 }
+            }
+        }
+
+        #[test]
+        fn straight_walk_through_obstacles_is_shortest(ar in 0u32..10, ac in 0u32..10, br in 0u32..10, bc in 0u32..10, seed in any::<u64>()) {
+            // a random grid: the line is walked whatever it crosses, in unit moves
+            let mut g = Grid::new(10, 10);
+            let mut x = seed | 1;
+            for i in 0..g.len() {
+                x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+                g.set_free(g.cell(i), x % 3 != 0);
+            }
+            let (a, b) = (Cell::new(ar, ac), Cell::new(br, bc));
+            let (mut chain, mut walk) = (Vec::new(), Vec::new());
+            for conn in [Connectivity::Four, Connectivity::Eight] {
+                prop_assert!(line_walk_into(&g, a, b, conn, None, &mut chain, &mut walk));
+                prop_assert_eq!(walk[0], a);
+                prop_assert_eq!(*walk.last().unwrap(), b);
+                let cover = supercover(a, b);
+                for p in walk.windows(2) {
+                    prop_assert!(p[0].chebyshev(p[1]) == 1);
+                    prop_assert!(cover.contains(&p[1]), "stays on the line");
+                }
+                let steps = walk.len() as u32 - 1;
+                match conn {
+                    Connectivity::Four => prop_assert_eq!(steps, a.manhattan(b)),
+                    Connectivity::Eight => prop_assert_eq!(steps, a.chebyshev(b)),
+                }
+                // with the grid as the obstacle test it succeeds exactly when the line is free
+                let free = cover.iter().all(|&c| g.is_free(c));
+                prop_assert_eq!(line_walk_into(&g, a, b, conn, Some(&g), &mut chain, &mut walk), free);
             }
         }
 
