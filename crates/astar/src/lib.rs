@@ -40,6 +40,10 @@
 //! assert_eq!(r.length.to_f64(), 5.0);
 //! ```
 #![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 use boustro_grid::{Cell, Connectivity, Grid, Length};
 use serde::{Deserialize, Serialize};

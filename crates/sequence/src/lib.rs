@@ -23,6 +23,10 @@
 //!   wins, then normal before reverse. Distances are compared exactly as squared
 //!   integers, so ties are real ties, not rounding accidents.
 #![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod buckets;
 mod kdtree;
@@ -148,23 +152,28 @@ impl<'a> CostMatrix<'a> {
         CostMatrix { segments, start }
     }
 
-    fn seg(&self, id: u32) -> &Segment {
-        match self.segments.get(id) {
-            Some(s) => s,
-            None => panic!("segment id {id} out of range 1..={}", self.segments.len()),
-        }
+    /// The segment with this id; an id out of range (a caller's bug, never user data:
+    /// ids come from the decomposition) reads as an empty segment at the origin.
+    fn seg(&self, id: u32) -> Segment {
+        self.segments.get(id).copied().unwrap_or(Segment {
+            id,
+            row: 0,
+            start: 0,
+            end: 0,
+        })
     }
 
     /// Distance from the start to the entry of segment `j` swept in `dj` (Eq. 3 with the
-    /// start as the exit point). Panics if `j` is not a segment id.
+    /// start as the exit point). An id that is not a segment reads as an empty segment
+    /// at the origin.
     pub fn from_start(&self, j: u32, dj: Direction) -> f64 {
-        self.start.euclidean(entry(self.seg(j), dj))
+        self.start.euclidean(entry(&self.seg(j), dj))
     }
 
     /// `d_comb(i, j)` of Eq. 5: from the exit of `i` swept in `di` to the entry of `j`
-    /// swept in `dj`. Panics if `i` or `j` is not a segment id.
+    /// swept in `dj` (ids as in [`CostMatrix::from_start`]).
     pub fn between(&self, i: u32, di: Direction, j: u32, dj: Direction) -> f64 {
-        exit(self.seg(i), di).euclidean(entry(self.seg(j), dj))
+        exit(&self.seg(i), di).euclidean(entry(&self.seg(j), dj))
     }
 
     /// Eq. 6: the cheapest of the four combinations and the directions achieving it
@@ -188,8 +197,8 @@ impl<'a> CostMatrix<'a> {
         let mut at = self.start;
         for v in &order.visits {
             let s = self.seg(v.segment);
-            total += at.euclidean(entry(s, v.direction));
-            at = exit(s, v.direction);
+            total += at.euclidean(entry(&s, v.direction));
+            at = exit(&s, v.direction);
         }
         total
     }
