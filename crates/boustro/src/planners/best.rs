@@ -174,17 +174,24 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     } else {
         Some(tsp::Metric::new(&t_board, &base))
     };
-    // budget by size, the same for every map of the size: medium maps get fewer kicks,
-    // large maps only the length variant without kicks
+    // budget by size, the same for every map of the size: medium maps get two variants,
+    // a twentieth of the kicks and a descent of the best construction only, large maps
+    // only the length variant without kicks
     let medium = board.count > MEDIUM;
-    let variants = if large { &variants[..1] } else { &variants[..] };
+    let variants = if large {
+        &variants[..1]
+    } else if medium {
+        &variants[..2]
+    } else {
+        &variants[..]
+    };
     for &(turn, turn_links, per_cell, descend_all) in variants {
-        let per_cell = if large {
-            0.0
+        let (per_cell, descend_all) = if large {
+            (0.0, false)
         } else if medium {
-            per_cell / 5.0
+            (per_cell / 20.0, false)
         } else {
-            per_cell
+            (per_cell, descend_all)
         };
         let params = tsp::Params {
             turn,
@@ -299,7 +306,7 @@ const LARGE: usize = 200_000;
 /// walk with fewer turns than the paper's may be and still be preferred.
 const TURN_SLACK: f64 = 0.05;
 
-/// Reachable cells above which iterated local search gets a fifth of the kicks.
+/// Reachable cells above which the search is cut down (see `candidates`).
 const MEDIUM: usize = 20_000;
 
 /// Pick the walk to return. Only walks no longer than the paper's are eligible (the
