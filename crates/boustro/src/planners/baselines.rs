@@ -3,11 +3,11 @@
 //!
 //! All four cover the same row segments as the paper planner; they differ in order,
 //! directions and transitions:
-//! - [`Boustrophedon`]: segments in row order, alternating direction, straight transitions.
-//! - [`Zigzag`]: segments in row order, always left to right, straight transitions.
-//! - [`Tsp`]: the boustrophedon order improved by 2-opt on the Euclidean costs of Eq. 4,
+//! - [`BOUSTROPHEDON`]: segments in row order, alternating direction, straight transitions.
+//! - [`ZIGZAG`]: segments in row order, always left to right, straight transitions.
+//! - [`TSP`]: the boustrophedon order improved by 2-opt on the Euclidean costs of Eq. 4,
 //!   straight transitions.
-//! - [`AStarAssisted`]: the boustrophedon order with A* transitions.
+//! - [`ASTAR_ASSISTED`]: the boustrophedon order with A* transitions.
 //!
 //! "Straight transitions" walk the straight line whatever it crosses, as the paper's
 //! description of those methods says; every one that crosses an obstacle is counted as a
@@ -38,113 +38,78 @@ fn row_order(prep: &Prepared, grid: &Grid, alternate: bool) -> Order {
     Order { visits }
 }
 
-fn run(
-    grid: &Grid,
-    start: Cell,
-    opts: &PlanOptions,
-    name: &str,
+/// The order a baseline sweeps its segments in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaselineOrder {
+    /// Row order, directions alternating (boustrophedon).
+    RowsAlternating,
+    /// Row order, always left to right (zigzag).
+    RowsLeftToRight,
+    /// The alternating row order improved by [`two_opt`].
+    TwoOpt,
+}
+
+/// A Table 4 baseline: an order of the segments and a way to join them.
+#[derive(Clone, Copy, Debug)]
+pub struct Baseline {
+    name: &'static str,
+    description: &'static str,
+    order: BaselineOrder,
     policy: TransitionPolicy,
-    order_of: impl Fn(&Prepared) -> Order,
-) -> Result<Plan, PlanError> {
-    let prep = Prepared::new(grid, start)?;
-    let t = Instant::now();
-    let order = order_of(&prep);
-    prep.finish(grid, name, order, t.elapsed(), policy, opts)
 }
 
 /// Boustrophedon: row order, alternating direction, straight transitions.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Boustrophedon;
-
-impl Planner for Boustrophedon {
-    fn name(&self) -> &'static str {
-        "boustrophedon"
-    }
-    fn description(&self) -> &'static str {
-        "Table 4 baseline: segments in row order, alternating direction, straight transitions"
-    }
-    fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
-        run(
-            grid,
-            start,
-            opts,
-            self.name(),
-            TransitionPolicy::Straight,
-            |p| row_order(p, grid, true),
-        )
-    }
-}
+pub const BOUSTROPHEDON: Baseline = Baseline {
+    name: "boustrophedon",
+    description: "Table 4 baseline: segments in row order, alternating direction, straight transitions",
+    order: BaselineOrder::RowsAlternating,
+    policy: TransitionPolicy::Straight,
+};
 
 /// Zigzag: row order, always the same sweep direction, straight transitions.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Zigzag;
-
-impl Planner for Zigzag {
-    fn name(&self) -> &'static str {
-        "zigzag"
-    }
-    fn description(&self) -> &'static str {
-        "Table 4 baseline: segments in row order, always left to right, straight transitions"
-    }
-    fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
-        run(
-            grid,
-            start,
-            opts,
-            self.name(),
-            TransitionPolicy::Straight,
-            |p| row_order(p, grid, false),
-        )
-    }
-}
+pub const ZIGZAG: Baseline = Baseline {
+    name: "zigzag",
+    description: "Table 4 baseline: segments in row order, always left to right, straight transitions",
+    order: BaselineOrder::RowsLeftToRight,
+    policy: TransitionPolicy::Straight,
+};
 
 /// TSP-based: the boustrophedon order improved by 2-opt, straight transitions.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Tsp;
-
-impl Planner for Tsp {
-    fn name(&self) -> &'static str {
-        "tsp"
-    }
-    fn description(&self) -> &'static str {
-        "Table 4 baseline: row order improved by 2-opt on Euclidean costs, straight transitions"
-    }
-    fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
-        run(
-            grid,
-            start,
-            opts,
-            self.name(),
-            TransitionPolicy::Straight,
-            |p| {
-                let mut order = row_order(p, grid, true);
-                two_opt(&p.segments, start, &mut order);
-                order
-            },
-        )
-    }
-}
+pub const TSP: Baseline = Baseline {
+    name: "tsp",
+    description: "Table 4 baseline: row order improved by 2-opt on Euclidean costs, straight transitions",
+    order: BaselineOrder::TwoOpt,
+    policy: TransitionPolicy::Straight,
+};
 
 /// A*-assisted: row order, alternating direction, A* transitions.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct AStarAssisted;
+pub const ASTAR_ASSISTED: Baseline = Baseline {
+    name: "astar-assisted",
+    description: "Table 4 baseline: row order, alternating direction, A* transitions",
+    order: BaselineOrder::RowsAlternating,
+    policy: TransitionPolicy::AStar,
+};
 
-impl Planner for AStarAssisted {
+impl Planner for Baseline {
     fn name(&self) -> &'static str {
-        "astar-assisted"
+        self.name
     }
     fn description(&self) -> &'static str {
-        "Table 4 baseline: row order, alternating direction, A* transitions"
+        self.description
     }
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
-        run(
-            grid,
-            start,
-            opts,
-            self.name(),
-            TransitionPolicy::AStar,
-            |p| row_order(p, grid, true),
-        )
+        let prep = Prepared::new(grid, start)?;
+        let t = Instant::now();
+        let order = match self.order {
+            BaselineOrder::RowsAlternating => row_order(&prep, grid, true),
+            BaselineOrder::RowsLeftToRight => row_order(&prep, grid, false),
+            BaselineOrder::TwoOpt => {
+                let mut order = row_order(&prep, grid, true);
+                two_opt(&prep.segments, start, &mut order);
+                order
+            }
+        };
+        prep.finish(grid, self.name, order, t.elapsed(), self.policy, opts)
     }
 }
 

@@ -16,11 +16,18 @@ mod paper;
 
 use crate::Planner;
 
-pub use baselines::{AStarAssisted, Boustrophedon, Tsp, Zigzag};
+pub use baselines::{ASTAR_ASSISTED, BOUSTROPHEDON, Baseline, BaselineOrder, TSP, ZIGZAG};
 pub use best::Best;
 pub use paper::Paper;
 
-static PLANNERS: [&dyn Planner; 6] = [&Paper, &Boustrophedon, &Zigzag, &Tsp, &AStarAssisted, &Best];
+static PLANNERS: [&dyn Planner; 6] = [
+    &Paper,
+    &BOUSTROPHEDON,
+    &ZIGZAG,
+    &TSP,
+    &ASTAR_ASSISTED,
+    &Best,
+];
 
 /// Every planner, in the order tables list them.
 pub fn planners() -> &'static [&'static dyn Planner] {
