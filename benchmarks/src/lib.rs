@@ -9,9 +9,8 @@ use std::path::PathBuf;
 /// `$BOUSTRO_SHARED_MAPS`, default `../shared/maps` beside the workspace; `None` (with a
 /// message on stderr) when absent.
 pub fn shared_maps() -> Option<PathBuf> {
-    let dir = std::env::var_os("BOUSTRO_SHARED_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/maps"));
+    let dir =
+        boustro::grid::io::shared_maps_dir(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(".."));
     if dir.is_dir() {
         Some(dir)
     } else {

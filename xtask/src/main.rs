@@ -110,9 +110,7 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Scaling { runs, cap, slow } => {
-            let shared = std::env::var_os("BOUSTRO_SHARED_MAPS")
-                .map(std::path::PathBuf::from)
-                .unwrap_or_else(|| root.join("../shared/maps"));
+            let shared = boustro::grid::io::shared_maps_dir(&root);
             let settings = scaling::Settings {
                 runs,
                 cap: Duration::from_secs_f64(cap),

@@ -9,9 +9,8 @@ use boustro_grid::{Cell, Connectivity};
 use std::path::PathBuf;
 
 fn shared_maps() -> Option<PathBuf> {
-    let dir = std::env::var_os("BOUSTRO_SHARED_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maps"));
+    let dir =
+        boustro_grid::io::shared_maps_dir(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."));
     if dir.is_dir() {
         Some(dir)
     } else {

@@ -19,11 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let map = match args.next() {
         Some(p) => PathBuf::from(p),
         None => {
-            let base = std::env::var_os("BOUSTRO_SHARED_MAPS")
-                .map(PathBuf::from)
-                .unwrap_or_else(|| {
-                    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maps")
-                });
+            let base = boustro::grid::io::shared_maps_dir(
+                &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."),
+            );
             let p = base.join("ros/turtlebot3/map.yaml");
             if !p.exists() {
                 println!(

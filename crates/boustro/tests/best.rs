@@ -16,9 +16,7 @@ fn repo() -> PathBuf {
 }
 
 fn shared_maps() -> Option<PathBuf> {
-    let dir = std::env::var_os("BOUSTRO_SHARED_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared/maps"));
+    let dir = boustro::grid::io::shared_maps_dir(&repo());
     if dir.is_dir() {
         Some(dir)
     } else {

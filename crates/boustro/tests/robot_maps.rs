@@ -14,9 +14,9 @@ use boustro::{PlanOptions, metrics};
 use std::path::PathBuf;
 
 fn shared(rel: &str) -> Option<PathBuf> {
-    let base = std::env::var_os("BOUSTRO_SHARED_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/maps"));
+    let base = boustro::grid::io::shared_maps_dir(
+        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."),
+    );
     let p = base.join(rel);
     if p.exists() {
         Some(p)

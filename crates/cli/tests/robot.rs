@@ -11,9 +11,7 @@ fn repo() -> PathBuf {
 }
 
 fn shared(rel: &str) -> Option<PathBuf> {
-    let base = std::env::var_os("BOUSTRO_SHARED_MAPS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared/maps"));
+    let base = boustro::grid::io::shared_maps_dir(&repo());
     let p = base.join(rel);
     if p.exists() {
         Some(p)

@@ -60,6 +60,23 @@ pub enum MapError {
     },
 }
 
+/// The folder of the shared benchmark maps: `$BOUSTRO_SHARED_MAPS` if set, else
+/// `shared/maps` beside the workspace root `workspace` (that is, `workspace/../shared/maps`).
+/// Whether it exists is the caller's question (tests skip when it does not).
+///
+/// ```
+/// use boustro_grid::io::shared_maps_dir;
+/// use std::path::Path;
+/// if std::env::var_os("BOUSTRO_SHARED_MAPS").is_none() {
+///     assert_eq!(shared_maps_dir(Path::new("/w/boustro")), Path::new("/w/boustro/../shared/maps"));
+/// }
+/// ```
+pub fn shared_maps_dir(workspace: &Path) -> PathBuf {
+    std::env::var_os("BOUSTRO_SHARED_MAPS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("../shared/maps"))
+}
+
 /// Options for the readers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ReadOptions {
