@@ -58,7 +58,8 @@ pub use boustro_sequence as sequence;
 pub use boustro_grid::path::{CoveragePath, Leg, LegKind, TransitionKind};
 pub use boustro_grid::{Cell, Connectivity, Grid};
 pub use plan::{
-    Plan, PlanError, PlanOptions, Planner, StageTimings, TransitionRecord, default_start, plan,
+    Effort, Plan, PlanError, PlanOptions, Planner, StageTimings, TransitionRecord, default_start,
+    plan,
 };
 pub use planners::{planner, planners};
 pub use walk::{TransitionPolicy, build_walk};

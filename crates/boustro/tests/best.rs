@@ -7,7 +7,7 @@
 use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
 use boustro::metrics::{Report, validate};
-use boustro::{Cell, Grid, Plan, PlanOptions, default_start, planner};
+use boustro::{Cell, Effort, Grid, Plan, PlanOptions, default_start, planner};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -286,7 +286,11 @@ fn turn_weight_trades_length_for_turns() {
 fn table() {
     let mut cases = real_maps();
     cases.extend(generated(&[1, 2, 3]));
-    let opts = PlanOptions::default();
+    let effort = std::env::var("BEST_EFFORT").map_or(Effort::Normal, |e| e.parse().unwrap());
+    let opts = PlanOptions {
+        effort,
+        ..PlanOptions::default()
+    };
     println!(
         "| map | cells | paper len/LB | paper turns | paper ms | best cov % | best len/LB | best turns | best ms | target |"
     );
@@ -371,23 +375,37 @@ fn view() {
 #[test]
 #[ignore = "timing at scale; run with --release --ignored --nocapture"]
 fn scale() {
-    for n in [50u32, 500, 2000] {
+    // BEST_SCALE=2000 and BEST_EFFORT=fast run one size, one effort
+    let sizes: Vec<u32> = std::env::var("BEST_SCALE").map_or(vec![50, 500, 2000], |v| {
+        v.split(',').map(|x| x.parse().unwrap()).collect()
+    });
+    let efforts: Vec<Effort> = std::env::var("BEST_EFFORT")
+        .map_or(vec![Effort::Fast, Effort::Normal], |e| {
+            vec![e.parse().unwrap()]
+        });
+    for n in sizes {
         let g = generate::random(n, n, 0.2, 1);
         let c = case(format!("random20 {n}"), g, Target::None);
-        let t = Instant::now();
-        let plan = planner("best")
-            .unwrap()
-            .plan(&c.grid, c.start, &PlanOptions::default())
-            .unwrap();
-        let dt = t.elapsed();
-        let r = Report::new(&c.grid, &plan.path);
-        println!(
-            "{}: {:.1} ms, len/LB {:.4}, turns {}",
-            c.name,
-            dt.as_secs_f64() * 1e3,
-            r.length_over_lower_bound,
-            r.turns
-        );
+        for &effort in &efforts {
+            let opts = PlanOptions {
+                effort,
+                ..PlanOptions::default()
+            };
+            let t = Instant::now();
+            let plan = planner("best")
+                .unwrap()
+                .plan(&c.grid, c.start, &opts)
+                .unwrap();
+            let dt = t.elapsed();
+            let r = Report::new(&c.grid, &plan.path);
+            println!(
+                "{} {effort}: {:.1} ms, len/LB {:.4}, turns {}",
+                c.name,
+                dt.as_secs_f64() * 1e3,
+                r.length_over_lower_bound,
+                r.turns
+            );
+        }
     }
 }
 

@@ -16,7 +16,7 @@
 
 use boustro::astar::{AStar, Heuristic};
 use boustro::metrics::{Report, validate};
-use boustro::{Cell, Connectivity, Grid, LegKind, PlanOptions, TransitionKind, planners};
+use boustro::{Cell, Connectivity, Effort, Grid, LegKind, PlanOptions, TransitionKind, planners};
 use proptest::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -203,13 +203,20 @@ fn recount(g: &Grid, cells: &[Cell], start: Cell, conn: Connectivity) -> (Recoun
 }
 
 fn check_planners(g: &Grid, start: Cell, conn: Connectivity) -> Result<(), TestCaseError> {
-    let opts = PlanOptions {
-        connectivity: conn,
-        ..PlanOptions::default()
-    };
-    for p in planners() {
+    // `best` also at its fast budget
+    let fast_best = boustro::planner("best").map(|p| (p, Effort::Fast));
+    let runs = planners()
+        .iter()
+        .map(|&p| (p, Effort::Normal))
+        .chain(fast_best);
+    for (p, effort) in runs {
+        let opts = PlanOptions {
+            connectivity: conn,
+            effort,
+            ..PlanOptions::default()
+        };
         let name = p.name();
-        if name == "best" && g.len() > BEST_MAX_CELLS {
+        if name == "best" && effort == Effort::Normal && g.len() > BEST_MAX_CELLS {
             continue;
         }
         let plan = p

@@ -3,7 +3,9 @@
 
 use boustro::grid::io::{ReadOptions, read_map};
 use boustro::metrics::{Report, validate};
-use boustro::{Cell, Connectivity, Grid, PlanOptions, TransitionKind, default_start, planners};
+use boustro::{
+    Cell, Connectivity, Effort, Grid, PlanOptions, TransitionKind, default_start, planners,
+};
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -28,14 +30,24 @@ fn shared_maps() -> Option<PathBuf> {
 /// with straight transitions must cover everything, report their length truthfully, and
 /// their only violations must be inside straight transitions, one collision each.
 fn check_all(name: &str, grid: &Grid, start: Cell, conn: Connectivity) {
-    let opts = PlanOptions {
-        connectivity: conn,
-        ..PlanOptions::default()
-    };
-    for p in planners() {
+    // `best` at both of its budgets that differ on small maps
+    let runs = planners().iter().flat_map(|&p| {
+        let efforts: &[Effort] = if p.name() == "best" {
+            &[Effort::Normal, Effort::Fast]
+        } else {
+            &[Effort::Normal]
+        };
+        efforts.iter().map(move |&e| (p, e))
+    });
+    for (p, effort) in runs {
+        let opts = PlanOptions {
+            connectivity: conn,
+            effort,
+            ..PlanOptions::default()
+        };
         let plan = p
             .plan(grid, start, &opts)
-            .unwrap_or_else(|e| panic!("{name} {}: {e}", p.name()));
+            .unwrap_or_else(|e| panic!("{name} {} {effort}: {e}", p.name()));
         let v = validate(grid, &plan.path, plan.length());
         let r = Report::new(grid, &plan.path);
         assert_eq!(v.missed_count, 0, "{name} {}: {}", p.name(), v.summary());

@@ -25,6 +25,9 @@ pub struct BatchArgs {
     /// Planner (see `boustro planners`).
     #[arg(long, default_value = "paper")]
     pub planner: String,
+    /// For `--planner best`: `fast`, `normal` or `thorough` (as for `plan`).
+    #[arg(long, default_value = "normal", value_parser = crate::parse_effort)]
+    pub effort: boustro::Effort,
     /// Maps planned at the same time (threads).
     #[arg(short, long, default_value_t = 2, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: u16,
@@ -136,7 +139,10 @@ pub fn cmd_batch(args: BatchArgs) -> Result<()> {
         }
         None => vec![None; args.maps.len()],
     };
-    let opts = PlanOptions::default();
+    let opts = PlanOptions {
+        effort: args.effort,
+        ..PlanOptions::default()
+    };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs as usize)
         .build()

@@ -5,7 +5,7 @@ use boustro::astar::{AStar, Heuristic};
 use boustro::grid::components::Components;
 use boustro::metrics::{Report, validate};
 use boustro::output::{SvgOptions, plan_json_with_map, plan_svg};
-use boustro::{Cell, Connectivity, Grid, PlanOptions, default_start};
+use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -130,6 +130,11 @@ struct PlanArgs {
     /// at most 5 % longer.
     #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_turn_weight)]
     turn_weight: f64,
+    /// For `--planner best`: work spent improving the walk. `fast`: greedy walks only
+    /// (about linear time); `normal`: local search, less of it as maps grow, none above
+    /// 200 000 cells; `thorough`: the full local search at any size (slow on big maps).
+    #[arg(long, default_value = "normal", value_parser = parse_effort)]
+    effort: Effort,
     /// Write the plan as JSON (one map only).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -168,6 +173,10 @@ struct RouteArgs {
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
     max_cells: u64,
+}
+
+fn parse_effort(text: &str) -> Result<Effort, String> {
+    text.parse()
 }
 
 fn parse_turn_weight(text: &str) -> Result<f64, String> {
@@ -286,6 +295,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         return_home: args.return_home,
         heuristic: args.heuristic.into(),
         turn_weight: args.turn_weight,
+        effort: args.effort,
     };
     let mut rows = Vec::new();
     for map in &args.maps {

@@ -365,3 +365,46 @@ fn turn_weight_reaches_the_best_planner() {
         "expected a number",
     );
 }
+
+#[test]
+fn effort_chooses_the_budget_of_best() {
+    // (length, turns) of h3 with these arguments
+    let run = |args: &[&str]| -> (f64, u64) {
+        let mut all = vec!["plan", "maps/h3.map"];
+        all.extend_from_slice(args);
+        let o = boustro(&all);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = stdout(&o);
+        assert!(out.contains("validator   valid"), "{out}");
+        let length = out
+            .lines()
+            .find_map(|l| l.strip_prefix("length"))
+            .and_then(|l| l.split_whitespace().next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        let turns = out
+            .lines()
+            .find(|l| l.starts_with("coverage"))
+            .and_then(|l| l.split(", ").find_map(|p| p.strip_suffix(" turns")))
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap();
+        (length, turns)
+    };
+    let paper = run(&[]);
+    let fast = run(&["--planner", "best", "--effort", "fast"]);
+    let normal = run(&["--planner", "best", "--effort", "normal"]);
+    assert!(
+        fast.0 <= paper.0 && normal.0 <= paper.0,
+        "{paper:?} {fast:?} {normal:?}"
+    );
+    // the local search finds a walk the greedy walks alone do not
+    assert_ne!(fast, normal);
+    assert_eq!(run(&["--planner", "best"]), normal);
+    assert_error(
+        &boustro(&["plan", "maps/h1.map", "--effort", "max"]),
+        "expected fast, normal or thorough",
+    );
+}

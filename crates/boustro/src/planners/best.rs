@@ -32,7 +32,7 @@ mod sweep;
 mod tree;
 mod tsp;
 
-use crate::plan::{Plan, PlanError, PlanOptions, Planner, StageTimings, check_start};
+use crate::plan::{Effort, Plan, PlanError, PlanOptions, Planner, StageTimings, check_start};
 use board::{Board, Search};
 use boustro_decompose::{Segments, decompose};
 use boustro_grid::components::reachable;
@@ -66,8 +66,7 @@ impl Planner for Best {
         let mut candidates = candidates(grid, &board, start, opts);
         // the paper's plan, as a floor
         let paper = super::Paper.plan(grid, start, opts)?;
-        let paper_len = cost(&paper.path.cells, 0.0);
-        let paper_turns = boustro_metrics::turns(&paper.path.cells).0;
+        let (paper_len, paper_turns) = score(&paper.path.cells);
         candidates.push(paper.path.cells);
         let cells = choose(candidates, paper_len, paper_turns, opts.turn_weight);
         let sequence_time = t1.elapsed();
@@ -117,8 +116,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         walks.push(finish(board, w, s, opts, &mut search, false));
         return walks;
     }
-    // on large maps fewer variants (a budget by size, the same for every map of the size)
-    let large = board.count > LARGE;
+    let tier = Tier::of(opts.effort, board.count);
     let knobs = [
         greedy::Knobs {
             avoid_split: true,
@@ -133,9 +131,22 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             straight_first: true,
         },
     ];
+    if tier == Tier::Fast {
+        // the greedy walks as they come, no local search; above LARGE cells only the
+        // one without the cut test (faster, and shorter on open and random maps)
+        let ks = if board.count > LARGE {
+            &knobs[1..2]
+        } else {
+            &knobs[..2]
+        };
+        for &k in ks {
+            let w = greedy::walk(board, s, k, &mut search);
+            walks.push(finish(board, w, s, opts, &mut search, false));
+        }
+        return walks;
+    }
     let mut rows: Vec<Vec<usize>> = knobs
         .iter()
-        .take(if large { 1 } else { 3 })
         .map(|&k| greedy::walk(board, s, k, &mut search))
         .collect();
     rows.push(sweep::walk(board, s, &mut search));
@@ -144,11 +155,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     let t_reach = reachable(&t_grid, t_start);
     let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
-    let cols: Vec<Vec<usize>> = if large {
-        Vec::new()
-    } else {
-        vec![sweep::walk(&t_board, t_board.pos(t_start), &mut t_search)]
-    };
+    let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_board.pos(t_start), &mut t_search)];
 
     // (turn cost, start moves at turns too, kicks per cell, descend every construction)
     // The same candidates whatever `turn_weight` is, so that a larger weight can only
@@ -159,36 +166,18 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         (DEFAULT_TURN, true, 0.25, false),
         (4 * DEFAULT_TURN, true, 0.1, false),
     ];
-    let radius = if large {
-        2 * board::STRAIGHT
-    } else {
-        3 * board::STRAIGHT
-    };
-    let base = tsp::Params {
-        radius,
-        ..tsp::Params::default()
-    };
+    let base = tsp::Params::default();
     let mut m_rows = tsp::Metric::new(board, &base);
-    let mut m_cols = if cols.is_empty() {
-        None
-    } else {
-        Some(tsp::Metric::new(&t_board, &base))
-    };
+    let mut m_cols = tsp::Metric::new(&t_board, &base);
     // budget by size, the same for every map of the size: medium maps get two variants,
-    // a twentieth of the kicks and a descent of the best construction only, large maps
-    // only the length variant without kicks
-    let medium = board.count > MEDIUM;
-    let variants = if large {
-        &variants[..1]
-    } else if medium {
+    // a twentieth of the kicks and a descent of the best construction only
+    let variants = if tier == Tier::Medium {
         &variants[..2]
     } else {
         &variants[..]
     };
     for &(turn, turn_links, per_cell, descend_all) in variants {
-        let (per_cell, descend_all) = if large {
-            (0.0, false)
-        } else if medium {
+        let (per_cell, descend_all) = if tier == Tier::Medium {
             (per_cell / 20.0, false)
         } else {
             (per_cell, descend_all)
@@ -202,14 +191,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         let mut pool: Vec<(i64, bool, Vec<u32>)> = Vec::new();
 
         for (flip, walks_of) in [(false, &rows), (true, &cols)] {
-            let m = if flip {
-                match m_cols.as_mut() {
-                    Some(m) => m,
-                    None => continue,
-                }
-            } else {
-                &mut m_rows
-            };
+            let m = if flip { &mut m_cols } else { &mut m_rows };
             let b = if flip { &t_board } else { board };
             for w in walks_of.iter() {
                 let mut ids: Vec<u32> = first_visits(b, w).iter().map(|&p| m.id_of(p)).collect();
@@ -225,10 +207,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         };
         let (_, flip, mut ids) = pool.swap_remove(k);
         let (b, m, search) = if flip {
-            match m_cols.as_mut() {
-                Some(m) => (&t_board, m, &mut t_search),
-                None => continue,
-            }
+            (&t_board, &mut m_cols, &mut t_search)
         } else {
             (board, &mut m_rows, &mut search)
         };
@@ -299,8 +278,30 @@ fn finish(
         .collect()
 }
 
-/// Reachable cells above which only one greedy variant and one sweep axis are tried.
+/// Reachable cells above which [`Effort::Normal`] does no local search.
 const LARGE: usize = 200_000;
+
+/// The budget of a run, from the user's effort and the size of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Tier {
+    /// Greedy walks only.
+    Fast,
+    /// Two turn costs, a twentieth of the kicks, one descent per turn cost.
+    Medium,
+    /// Everything.
+    Full,
+}
+
+impl Tier {
+    fn of(effort: Effort, count: usize) -> Tier {
+        match effort {
+            Effort::Fast => Tier::Fast,
+            Effort::Normal if count > LARGE => Tier::Fast,
+            Effort::Normal if count > MEDIUM => Tier::Medium,
+            Effort::Normal | Effort::Thorough => Tier::Full,
+        }
+    }
+}
 
 /// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
 /// walk with fewer turns than the paper's may be and still be preferred.
@@ -322,7 +323,10 @@ fn choose(
 ) -> Vec<Cell> {
     let mut scored: Vec<(f64, usize, Vec<Cell>)> = candidates
         .into_iter()
-        .map(|c| (cost(&c, 0.0), boustro_metrics::turns(&c).0, c))
+        .map(|c| {
+            let (len, turns) = score(&c);
+            (len, turns, c)
+        })
         .inspect(|(l, t, c)| {
             if std::env::var_os("BEST_DEBUG").is_some() {
                 let n = {
@@ -384,13 +388,44 @@ fn expand(board: &Board, seq: &[usize], search: &mut Search) -> Vec<usize> {
     walk
 }
 
-/// `length + turn_weight * turns` of a walk.
-fn cost(cells: &[Cell], turn_weight: f64) -> f64 {
-    let len: f64 = cells.windows(2).map(|w| w[0].euclidean(w[1])).sum();
-    if turn_weight == 0.0 {
-        return len;
+/// The length and the turns (changes of heading, as [`boustro_metrics::turns`] counts
+/// them) of a walk, in one pass without trigonometry.
+fn score(cells: &[Cell]) -> (f64, usize) {
+    let (mut straight, mut diagonal, mut other) = (0u64, 0u64, 0.0f64);
+    let mut turns = 0;
+    let mut last: Option<(i64, i64)> = None;
+    for w in cells.windows(2) {
+        let dr = w[1].row as i64 - w[0].row as i64;
+        let dc = w[1].col as i64 - w[0].col as i64;
+        let heading = match (dr.abs(), dc.abs()) {
+            (0, 0) => continue,
+            (1, 0) | (0, 1) => {
+                straight += 1;
+                (dr, dc)
+            }
+            (1, 1) => {
+                diagonal += 1;
+                (dr, dc)
+            }
+            (a, b) => {
+                other += ((a * a + b * b) as f64).sqrt();
+                let g = gcd(a, b);
+                (dr / g, dc / g)
+            }
+        };
+        if last.is_some_and(|h| h != heading) {
+            turns += 1;
+        }
+        last = Some(heading);
     }
-    len + turn_weight * boustro_metrics::turns(cells).0 as f64
+    (
+        straight as f64 + diagonal as f64 * std::f64::consts::SQRT_2 + other,
+        turns,
+    )
+}
+
+fn gcd(a: i64, b: i64) -> i64 {
+    if b == 0 { a } else { gcd(b, a % b) }
 }
 
 /// The walk as a [`CoveragePath`]: each maximal run of steps into new cells is a sweep
@@ -462,4 +497,36 @@ fn order_of(path: &CoveragePath) -> Order {
         })
         .collect();
     Order { visits }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn score_counts_length_and_turns_as_the_metrics_do() {
+        // unit steps, diagonals, a pause, a long jump and a jump along a diagonal line
+        let walk: Vec<Cell> = [
+            (0, 0),
+            (0, 1),
+            (0, 2),
+            (1, 3),
+            (2, 4),
+            (2, 4),
+            (2, 3),
+            (5, 7),
+            (7, 9),
+            (8, 10),
+            (8, 11),
+            (7, 11),
+        ]
+        .iter()
+        .map(|&(r, c)| Cell::new(r, c))
+        .collect();
+        let (len, turns) = score(&walk);
+        let want: f64 = walk.windows(2).map(|w| w[0].euclidean(w[1])).sum();
+        assert!((len - want).abs() < 1e-9, "{len} {want}");
+        assert_eq!(turns, boustro_metrics::turns(&walk).0);
+        assert_eq!(score(&walk[..1]), (0.0, 0));
+    }
 }

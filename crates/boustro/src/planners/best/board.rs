@@ -1,8 +1,6 @@
 //! The reachable free cells on a padded flat array, for fast neighbour arithmetic.
 
 use boustro_grid::{Cell, Connectivity, Grid};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Step cost units: a straight step costs [`STRAIGHT`], a diagonal one [`DIAGONAL`]
 /// (41 / 29 = 1.41379, within 0.03 % of `sqrt(2)`); used only to choose, never to report.
@@ -26,6 +24,9 @@ pub(crate) struct Board {
     pub ndirs: usize,
     /// Number of reachable free cells.
     pub count: usize,
+    /// Bit `d` set if the step from the position in direction `d` is legal (one byte
+    /// read instead of up to three in the searches' inner loops).
+    pub moves: Vec<u8>,
 }
 
 impl Board {
@@ -34,21 +35,47 @@ impl Board {
         let h = grid.rows() as usize + 2;
         let mut free = vec![false; w * h];
         let mut count = 0;
-        for (i, &r) in reach.iter().enumerate() {
-            if r {
-                let c = grid.cell(i);
-                free[(c.row as usize + 1) * w + c.col as usize + 1] = true;
-                count += 1;
+        let cols = grid.cols() as usize;
+        if cols > 0 {
+            for (row, line) in reach.chunks_exact(cols).enumerate() {
+                let out = &mut free[(row + 1) * w + 1..(row + 1) * w + 1 + cols];
+                for (o, &r) in out.iter_mut().zip(line) {
+                    *o = r;
+                    count += usize::from(r);
+                }
             }
         }
         let wi = w as isize;
-        Board {
+        let mut board = Board {
             w,
             free,
             offs: [-wi, 1, wi, -1, -wi + 1, wi + 1, wi - 1, -wi - 1],
             ndirs: conn.degree() as usize,
             count,
+            moves: Vec::new(),
+        };
+        let mut moves = vec![0u8; board.free.len()];
+        let f = &board.free;
+        // interior positions only: the border is blocked
+        for p in w..board.free.len().saturating_sub(w) {
+            if !f[p] {
+                continue;
+            }
+            let (n, e, s, wst) = (f[p - w], f[p + 1], f[p + w], f[p - 1]);
+            let mut m = u8::from(n) | u8::from(e) << 1 | u8::from(s) << 2 | u8::from(wst) << 3;
+            if board.ndirs == 8 {
+                m |= u8::from(n && e && f[p - w + 1]) << 4
+                    | u8::from(s && e && f[p + w + 1]) << 5
+                    | u8::from(s && wst && f[p + w - 1]) << 6
+                    | u8::from(n && wst && f[p - w - 1]) << 7;
+            }
+            moves[p] = m;
         }
+        debug_assert!((0..f.len()).all(|p| {
+            (0..board.ndirs).all(|d| !f[p] || (moves[p] >> d & 1 != 0) == board.legal(p, d))
+        }));
+        board.moves = moves;
+        board
     }
 
     #[inline]
@@ -66,9 +93,14 @@ impl Board {
         (p as isize + self.offs[d]) as usize
     }
 
-    /// True if the step from free `p` in direction `d` is legal.
+    /// True if the step from `p` in direction `d` is legal (`d` below `ndirs`, `p` free).
     #[inline]
     pub fn can(&self, p: usize, d: usize) -> bool {
+        self.moves[p] >> d & 1 != 0
+    }
+
+    /// [`Board::can`] from the cells themselves (for a free `p`).
+    fn legal(&self, p: usize, d: usize) -> bool {
         let q = self.step(p, d);
         if !self.free[q] {
             return false;
@@ -102,7 +134,62 @@ pub(crate) struct Search {
     parent: Vec<u32>,
     stamp: Vec<u32>,
     generation: u32,
-    heap: BinaryHeap<Reverse<(u32, u32)>>,
+    queue: Buckets,
+}
+
+/// A monotone bucket queue (Dial's): keys popped never decrease and every key pushed
+/// is below the last key popped plus [`SPAN`], so the buckets can be a ring. Within a
+/// key, the last pushed comes out first (deterministic, no comparison of positions).
+#[derive(Debug)]
+struct Buckets {
+    ring: Vec<Vec<u32>>,
+    /// The key of the bucket under the cursor.
+    key: u32,
+    len: usize,
+}
+
+/// Ring size: more than the largest key increase of a push (an A* `f` grows by at most
+/// twice a diagonal step under the octile estimate).
+const SPAN: usize = 128;
+
+impl Buckets {
+    fn new() -> Buckets {
+        Buckets {
+            ring: (0..SPAN).map(|_| Vec::new()).collect(),
+            key: 0,
+            len: 0,
+        }
+    }
+
+    /// Empty the queue and put the cursor at `key`.
+    fn reset(&mut self, key: u32) {
+        if self.len > 0 {
+            self.ring.iter_mut().for_each(Vec::clear);
+            self.len = 0;
+        }
+        self.key = key;
+    }
+
+    #[inline]
+    fn push(&mut self, key: u32, v: u32) {
+        debug_assert!(key >= self.key && ((key - self.key) as usize) < SPAN);
+        self.ring[key as usize % SPAN].push(v);
+        self.len += 1;
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<(u32, u32)> {
+        if self.len == 0 {
+            return None;
+        }
+        loop {
+            if let Some(v) = self.ring[self.key as usize % SPAN].pop() {
+                self.len -= 1;
+                return Some((self.key, v));
+            }
+            self.key += 1;
+        }
+    }
 }
 
 impl Search {
@@ -112,7 +199,7 @@ impl Search {
             parent: vec![u32::MAX; len],
             stamp: vec![0; len],
             generation: 0,
-            heap: BinaryHeap::new(),
+            queue: Buckets::new(),
         }
     }
 
@@ -122,28 +209,35 @@ impl Search {
             self.stamp.fill(0);
             self.generation = 1;
         }
-        self.heap.clear();
     }
 
-    /// Dijkstra from `from` until a cell with `goal(cell)` true is settled; returns the
-    /// walk from `from` to it (both included). Ties: the smaller cost, then the smaller
-    /// position. `None` if no such cell is reachable.
+    /// Dijkstra from `from` until a cell with `goal(cell)` true is settled, settling at
+    /// most `limit` cells; returns the walk from `from` to it (both included). Ties between cells at the same cost go
+    /// to the one reached last (the bucket queue's order). `None` if no such cell is
+    /// reachable within the limit.
     pub fn nearest(
         &mut self,
         board: &Board,
         from: usize,
+        limit: usize,
         mut goal: impl FnMut(usize) -> bool,
     ) -> Option<Vec<usize>> {
+        let mut settled = 0usize;
         self.reset();
         let g = self.generation;
         self.dist[from] = 0;
         self.stamp[from] = g;
         self.parent[from] = u32::MAX;
-        self.heap.push(Reverse((0, from as u32)));
-        while let Some(Reverse((d, p))) = self.heap.pop() {
+        self.queue.reset(0);
+        self.queue.push(0, from as u32);
+        while let Some((d, p)) = self.queue.pop() {
             let p = p as usize;
             if d > self.dist[p] {
                 continue;
+            }
+            settled += 1;
+            if settled > limit {
+                return None;
             }
             if p != from && goal(p) {
                 let mut walk = vec![p];
@@ -155,17 +249,17 @@ impl Search {
                 walk.reverse();
                 return Some(walk);
             }
-            for dir in 0..board.ndirs {
-                if !board.can(p, dir) {
-                    continue;
-                }
+            let mut moves = board.moves[p];
+            while moves != 0 {
+                let dir = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
                 let q = board.step(p, dir);
                 let nd = d + if dir < 4 { STRAIGHT } else { DIAGONAL };
                 if self.stamp[q] != g || nd < self.dist[q] {
                     self.stamp[q] = g;
                     self.dist[q] = nd;
                     self.parent[q] = p as u32;
-                    self.heap.push(Reverse((nd, q as u32)));
+                    self.queue.push(nd, q as u32);
                 }
             }
         }
@@ -174,10 +268,8 @@ impl Search {
 
     /// The shortest walk from `from` to `to` (both included), `None` if unreachable.
     pub fn route(&mut self, board: &Board, from: usize, to: usize) -> Option<Vec<usize>> {
-        if from == to {
-            return Some(vec![from]);
-        }
-        self.nearest(board, from, |p| p == to)
+        self.astar(board, from, to, usize::MAX, true)
+            .map(|(_, w)| w)
     }
 }
 
@@ -217,10 +309,11 @@ impl Search {
         self.dist[from] = 0;
         self.stamp[from] = g;
         self.parent[from] = u32::MAX;
-        self.heap
-            .push(Reverse((board.octile(from, to), from as u32)));
+        let h = board.octile(from, to);
+        self.queue.reset(h);
+        self.queue.push(h, from as u32);
         let mut settled = 0;
-        while let Some(Reverse((f, p))) = self.heap.pop() {
+        while let Some((f, p)) = self.queue.pop() {
             let p = p as usize;
             let d = self.dist[p];
             if f > d + board.octile(p, to) {
@@ -243,18 +336,17 @@ impl Search {
             if settled > limit {
                 return None;
             }
-            for dir in 0..board.ndirs {
-                if !board.can(p, dir) {
-                    continue;
-                }
+            let mut moves = board.moves[p];
+            while moves != 0 {
+                let dir = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
                 let q = board.step(p, dir);
                 let nd = d + if dir < 4 { STRAIGHT } else { DIAGONAL };
                 if self.stamp[q] != g || nd < self.dist[q] {
                     self.stamp[q] = g;
                     self.dist[q] = nd;
                     self.parent[q] = p as u32;
-                    self.heap
-                        .push(Reverse((nd + board.octile(q, to), q as u32)));
+                    self.queue.push(nd + board.octile(q, to), q as u32);
                 }
             }
         }

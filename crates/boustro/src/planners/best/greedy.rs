@@ -21,26 +21,28 @@ const RING: [usize; 8] = [0, 4, 1, 5, 2, 6, 3, 7];
 
 /// The greedy walk from `start` over every free cell of the board, as positions.
 pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Search) -> Vec<usize> {
-    let mut visited = vec![false; board.free.len()];
+    // free and not yet visited (a visited cell is one of the board's that is not open)
+    let mut open = board.free.clone();
     let mut left = board.count;
     let mut path = Vec::with_capacity(board.count * 5 / 4 + 8);
+    let mut left_over = Blocks::new(board);
     let mut cur = start;
-    visited[cur] = true;
+    open[cur] = false;
+    left_over.visit(board, cur);
     left -= 1;
     path.push(cur);
     let mut heading: Option<usize> = None;
-    let open = |visited: &[bool], q: usize| board.free[q] && !visited[q];
     while left > 0 {
         // candidates: orthogonal first; diagonals only if no orthogonal one
         let mut best: Option<(u32, usize)> = None;
         for d in 0..4 {
             let q = board.step(cur, d);
-            if !open(&visited, q) {
+            if !open[q] {
                 continue;
             }
-            let onward = (0..4).filter(|&e| open(&visited, board.step(q, e))).count() as u32;
+            let onward = (0..4).filter(|&e| open[board.step(q, e)]).count() as u32;
             let split = if knobs.avoid_split {
-                u32::from(splits(board, &visited, q, cur))
+                u32::from(splits(board, &open, q, cur))
             } else {
                 0
             };
@@ -56,11 +58,11 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
         }
         if best.is_none() && board.ndirs == 8 {
             for d in 4..8 {
-                if !board.can(cur, d) || visited[board.step(cur, d)] {
+                if !board.can(cur, d) || !open[board.step(cur, d)] {
                     continue;
                 }
                 let q = board.step(cur, d);
-                let onward = (0..4).filter(|&e| open(&visited, board.step(q, e))).count() as u32;
+                let onward = (0..4).filter(|&e| open[board.step(q, e)]).count() as u32;
                 let turn = u32::from(heading.is_some_and(|h| h != d));
                 let key = (onward << 4) | turn;
                 if best.is_none_or(|(k, _)| key < k) {
@@ -70,34 +72,122 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
         }
         if let Some((_, d)) = best {
             cur = board.step(cur, d);
-            visited[cur] = true;
+            open[cur] = false;
+            left_over.visit(board, cur);
             left -= 1;
             path.push(cur);
             heading = Some(d);
             continue;
         }
-        // nothing unvisited next to us: the nearest unvisited cell
-        let Some(route) = search.nearest(board, cur, |p| !visited[p]) else {
-            break;
+        // nothing unvisited next to us: the nearest unvisited cell, or when it is far
+        // (the search settled NEAR cells), the unvisited cell nearest as the crow flies
+        // (found on the block index) by a shortest walk
+        let route = match search.nearest(board, cur, NEAR, |p| open[p]) {
+            Some(route) => route,
+            None => match left_over.nearest(board, cur, &open) {
+                Some(t) => match search.route(board, cur, t) {
+                    Some(route) => route,
+                    None => break,
+                },
+                None => break,
+            },
         };
         for w in route.windows(2) {
             heading = board.dir_between(w[0], w[1]);
             path.push(w[1]);
         }
         cur = *route.last().unwrap_or(&cur);
-        visited[cur] = true;
+        open[cur] = false;
+        left_over.visit(board, cur);
         left -= 1;
     }
     path
 }
 
+/// Settled cells after which the search for the nearest unvisited cell gives up in
+/// favour of the block index (most searches settle fewer than 64).
+const NEAR: usize = 1024;
+
+/// Side of the blocks of [`Blocks`].
+const SIDE: usize = 16;
+
+/// Unvisited cells counted per block of `SIDE x SIDE` positions, to find an unvisited
+/// cell far away without searching the visited ones in between.
+struct Blocks {
+    /// Blocks per row.
+    bw: usize,
+    bh: usize,
+    left: Vec<u32>,
+}
+
+impl Blocks {
+    fn new(board: &Board) -> Blocks {
+        let bw = board.w.div_ceil(SIDE);
+        let bh = (board.free.len() / board.w).div_ceil(SIDE);
+        let mut left = vec![0u32; bw * bh];
+        for p in board.cells() {
+            left[Self::block(board, bw, p)] += 1;
+        }
+        Blocks { bw, bh, left }
+    }
+
+    fn block(board: &Board, bw: usize, p: usize) -> usize {
+        (p / board.w / SIDE) * bw + p % board.w / SIDE
+    }
+
+    fn visit(&mut self, board: &Board, p: usize) {
+        let b = Self::block(board, self.bw, p);
+        self.left[b] -= 1;
+    }
+
+    /// The unvisited cell nearest to `from` by octile distance among the blocks of the
+    /// nearest ring of blocks holding one and of the ring after it (ties to the lower
+    /// position); `None` if every cell is visited.
+    fn nearest(&self, board: &Board, from: usize, open: &[bool]) -> Option<usize> {
+        let (br, bc) = (from / board.w / SIDE, from % board.w / SIDE);
+        let mut best: Option<(u32, usize)> = None;
+        let mut found_at: Option<usize> = None;
+        for r in 0..self.bw.max(self.bh) {
+            if found_at.is_some_and(|f| r > f + 1) {
+                break;
+            }
+            let (r0, r1) = (br.saturating_sub(r), (br + r).min(self.bh - 1));
+            let (c0, c1) = (bc.saturating_sub(r), (bc + r).min(self.bw - 1));
+            for row in r0..=r1 {
+                for col in c0..=c1 {
+                    // only the ring's border
+                    if row.abs_diff(br) != r && col.abs_diff(bc) != r {
+                        continue;
+                    }
+                    if self.left[row * self.bw + col] == 0 {
+                        continue;
+                    }
+                    found_at.get_or_insert(r);
+                    for y in row * SIDE..((row + 1) * SIDE).min(board.free.len() / board.w) {
+                        for x in col * SIDE..((col + 1) * SIDE).min(board.w) {
+                            let p = y * board.w + x;
+                            if open[p] {
+                                let d = board.octile(from, p);
+                                if best.is_none_or(|b| (d, p) < b) {
+                                    best = Some((d, p));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|(_, p)| p)
+    }
+}
+
 /// True if visiting `q` (coming from `from`) leaves its unvisited neighbours in two or
 /// more separate groups around it: a local cut of the unvisited region.
-fn splits(board: &Board, visited: &[bool], q: usize, from: usize) -> bool {
+fn splits(board: &Board, open_cells: &[bool], q: usize, from: usize) -> bool {
     let mut open = [false; 8];
     for (k, &d) in RING.iter().enumerate() {
         let n = board.step(q, d);
-        open[k] = n != from && board.free[n] && !visited[n];
+        open[k] = n != from && open_cells[n];
     }
     // count circular runs of open cells that contain an orthogonal neighbour
     let mut runs = 0;

@@ -37,7 +37,7 @@ pub(crate) fn walk(board: &Board, start: usize, search: &mut Search) -> Vec<usiz
         let entry = if is_end(cur, &swept) {
             cur
         } else {
-            let Some(route) = search.nearest(board, cur, |q| is_end(q, &swept)) else {
+            let Some(route) = search.nearest(board, cur, usize::MAX, |q| is_end(q, &swept)) else {
                 break;
             };
             walk.extend_from_slice(&route[1..]);

@@ -148,10 +148,10 @@ impl<'b> Metric<'b> {
                 if q != p && d <= params.radius {
                     list.push((id[q], d));
                 }
-                for dir in 0..board.ndirs {
-                    if !board.can(q, dir) {
-                        continue;
-                    }
+                let mut moves = board.moves[q];
+                while moves != 0 {
+                    let dir = moves.trailing_zeros() as usize;
+                    moves &= moves - 1;
                     let r = board.step(q, dir);
                     let nd = d + if dir < 4 { STRAIGHT } else { DIAGONAL };
                     if nd <= bound && nd < dist[r] {
