@@ -29,8 +29,32 @@ use std::time::{Duration, Instant};
 pub const SIDES: [u32; 5] = [50, 250, 500, 1000, 2000];
 /// The shared map planned besides them (path under the shared maps folder).
 pub const SHARED: &str = "movingai/maze512-32-9.map";
-/// The planners measured.
-pub const PLANNERS: [&str; 2] = ["paper", "best"];
+/// The planners measured: a planner name, with `:EFFORT` for another budget than the
+/// default.
+pub const PLANNERS: [&str; 3] = ["paper", "best", "best:fast"];
+
+/// A planner spec of [`PLANNERS`] as planner name and options.
+pub fn planner_options(spec: &str) -> Result<(&str, PlanOptions)> {
+    let (name, effort) = match spec.split_once(':') {
+        Some((name, effort)) => (name, effort.parse().map_err(anyhow::Error::msg)?),
+        None => (spec, boustro::Effort::default()),
+    };
+    Ok((
+        name,
+        PlanOptions {
+            effort,
+            ..PlanOptions::default()
+        },
+    ))
+}
+
+/// A planner spec as a heading: `` `best`, `--effort fast` ``.
+fn heading(spec: &str) -> String {
+    match spec.split_once(':') {
+        Some((name, effort)) => format!("`{name}`, `--effort {effort}`"),
+        None => format!("`{spec}`"),
+    }
+}
 
 /// What `cargo xtask scaling` measures and how long it may take.
 #[derive(Clone, Debug)]
@@ -112,19 +136,22 @@ pub struct Measure {
     pub time: Duration,
     /// Peak resident memory of the process, in bytes.
     pub peak: u64,
+    /// Length of the walk, in thousandths of a cell.
+    pub length_milli: u64,
 }
 
 impl Measure {
     fn to_line(self) -> String {
         format!(
-            "{} {} {} {} {} {} {}",
+            "{} {} {} {} {} {} {} {}",
             self.rows,
             self.cols,
             self.free,
             self.reachable,
             self.segments,
             self.time.as_nanos(),
-            self.peak
+            self.peak,
+            self.length_milli
         )
     }
 
@@ -134,7 +161,17 @@ impl Measure {
             .map(|w| w.parse::<u64>())
             .collect::<Result<_, _>>()
             .with_context(|| format!("bad scaling-run output {line:?}"))?;
-        let [rows, cols, free, reachable, segments, nanos, peak] = f[..] else {
+        let [
+            rows,
+            cols,
+            free,
+            reachable,
+            segments,
+            nanos,
+            peak,
+            length_milli,
+        ] = f[..]
+        else {
             bail!("bad scaling-run output {line:?}");
         };
         Ok(Measure {
@@ -145,6 +182,7 @@ impl Measure {
             segments: segments as usize,
             time: Duration::from_nanos(nanos),
             peak,
+            length_milli,
         })
     }
 }
@@ -154,8 +192,9 @@ pub fn run_one(case: &Case, planner: &str) -> Result<String> {
     let grid = case.grid()?;
     let start =
         boustro::generate::start_in_largest_component(&grid).context("the map has no free cell")?;
+    let (name, opts) = planner_options(planner)?;
     let t = Instant::now();
-    let plan = boustro::plan(&grid, start, planner, &PlanOptions::default())?;
+    let plan = boustro::plan(&grid, start, name, &opts)?;
     let time = t.elapsed();
     let reachable = grid.free_count() - plan.unreachable.len();
     let m = Measure {
@@ -166,6 +205,7 @@ pub fn run_one(case: &Case, planner: &str) -> Result<String> {
         segments: plan.segments.len(),
         time,
         peak: peak_memory().unwrap_or(0),
+        length_milli: (plan.length() * 1000.0).round() as u64,
     };
     drop(plan);
     Ok(m.to_line())
@@ -361,7 +401,8 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
          `boustro::plan` (decomposition, order, transitions; not making or reading the map, \
          nor metrics), the **median of {} runs** (fewer where the column says so: a first \
          run over {} is not repeated). **Per cell** is that time divided by the free cells \
-         the plan covers. **Growth** compares a random map with the one of half its side \
+         the plan covers. **Length / LB** is the walk's length over the lower bound (covered \
+         cells - 1). **Growth** compares a random map with the one of half its side \
          (4x the cells): linear scaling is 4.0x. **Peak memory** is the largest resident \
          set (`VmHWM`) of the runs' processes, making the map included. A run over {} is \
          stopped and the planner not run on larger random maps.\n",
@@ -373,12 +414,12 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
         let _ = writeln!(d, "{n}\n");
     }
     for planner in PLANNERS {
-        let _ = writeln!(d, "## `{planner}`\n");
+        let _ = writeln!(d, "## {}\n", heading(planner));
         let _ = writeln!(
             d,
-            "| map | size | covered cells | segments | runs | time | per cell | growth | peak memory |"
+            "| map | size | covered cells | segments | length / LB | runs | time | per cell | growth | peak memory |"
         );
-        let _ = writeln!(d, "|---|---|---:|---:|---:|---:|---:|---:|---:|");
+        let _ = writeln!(d, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
         let mut previous: Option<(Duration, usize)> = None;
         for row in rows.iter().filter(|r| r.planner == planner) {
             let random = matches!(row.case, Case::Random(_));
@@ -399,12 +440,13 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                     }
                     let _ = writeln!(
                         d,
-                        "| {} | {}x{} | {} | {} | {} | {} | {:.0} ns | {} | {} |",
+                        "| {} | {}x{} | {} | {} | {:.3} | {} | {} | {:.0} ns | {} | {} |",
                         row.case.name(),
                         m.rows,
                         m.cols,
                         m.reachable,
                         m.segments,
+                        m.length_milli as f64 / 1000.0 / (m.reachable.max(2) - 1) as f64,
                         runs.len(),
                         xtask::fmt_time(time),
                         per_cell * 1e9,
@@ -416,7 +458,7 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                 Outcome::OverCap => {
                     let _ = writeln!(
                         d,
-                        "| {} | | | | | over {} (stopped) | | | |",
+                        "| {} | | | | | | over {} (stopped) | | | |",
                         row.case.name(),
                         xtask::fmt_time(settings.cap)
                     );
@@ -427,12 +469,12 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                 Outcome::Skipped => {
                     let _ = writeln!(
                         d,
-                        "| {} | | | | | not run (over the cap on a smaller map) | | | |",
+                        "| {} | | | | | | not run (over the cap on a smaller map) | | | |",
                         row.case.name()
                     );
                 }
                 Outcome::Failed(e) => {
-                    let _ = writeln!(d, "| {} | | | | | failed: {} | | | |", row.case.name(), e);
+                    let _ = writeln!(d, "| {} | | | | | | failed: {} | | | |", row.case.name(), e);
                 }
             }
         }
@@ -513,9 +555,20 @@ mod tests {
             segments: 5,
             time: Duration::from_nanos(123_456),
             peak: 1 << 20,
+            length_milli: 9_414,
         };
         assert_eq!(Measure::parse(&m.to_line()).unwrap(), m);
         assert!(Measure::parse("1 2 3").is_err());
+    }
+
+    #[test]
+    fn planner_specs() {
+        let (name, opts) = planner_options("best:fast").unwrap();
+        assert_eq!((name, opts.effort), ("best", boustro::Effort::Fast));
+        let (name, opts) = planner_options("paper").unwrap();
+        assert_eq!((name, opts.effort), ("paper", boustro::Effort::Normal));
+        assert!(planner_options("best:max").is_err());
+        assert_eq!(heading("best:fast"), "`best`, `--effort fast`");
     }
 
     #[test]
@@ -531,6 +584,7 @@ mod tests {
             segments: side as usize,
             time: ms(t),
             peak: 100 << 20,
+            length_milli: (side * side) as u64 * 1000,
         };
         let rows = vec![
             Row {
@@ -561,7 +615,7 @@ mod tests {
             shared_maps: None,
         };
         let doc = document(&rows, Some("no shared maps"), &settings, "a test machine");
-        assert!(doc.contains("| random 250x250, 20 % | 250x250 | 62500 | 250 | 3 | 11.00 ms | 176 ns |  | 100 MiB |"), "{doc}");
+        assert!(doc.contains("| random 250x250, 20 % | 250x250 | 62500 | 250 | 1.000 | 3 | 11.00 ms | 176 ns |  | 100 MiB |"), "{doc}");
         assert!(doc.contains("| 4.0x |"), "{doc}");
         assert!(doc.contains("over 60.00 s (stopped)"), "{doc}");
         assert!(

@@ -17,6 +17,12 @@
 //!   two steps), giving walks from shortest to fewest turns;
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
+//! Budget ([`Effort`], never the clock): `Fast` keeps the greedy walks as they come
+//! (both variants up to 200 000 reachable cells, the one without the cut test above),
+//! about linear time; `Normal` (the default) does everything above on maps of up to
+//! 20 000 reachable cells, two turn costs and a twentieth of the kicks up to 200 000,
+//! and falls back to `Fast` beyond; `Thorough` does everything at any size.
+//!
 //! Choice: with `turn_weight` 0, the shortest eligible walk with fewer turns than the
 //! paper's if it is at most 5 % longer than the shortest eligible walk, else the
 //! shortest eligible walk; with `turn_weight` W > 0, the
