@@ -103,6 +103,7 @@ fn real_maps() -> Vec<Case> {
             target: Target::None,
         });
     }
+    v.extend(robot_maps());
     if let Some(dir) = shared_maps() {
         for (f, t) in [
             ("mapf/empty-32-32.map", Target::None),
@@ -120,6 +121,39 @@ fn real_maps() -> Vec<Case> {
                 target: t,
             });
         }
+    }
+    v
+}
+
+/// The ROS and PNG maps of the shared folder at robot-sized cells (tool size, inflation
+/// in metres), from the lower-left cell of the largest free area.
+fn robot_maps() -> Vec<Case> {
+    use boustro::robot::reduce::{ReduceOptions, inflate_cells_for, reduce, tool_cells_for};
+    use boustro::robot::{LoadOptions, load, start_in_largest_area};
+    let Some(dir) = shared_maps() else {
+        return Vec::new();
+    };
+    let mut v = Vec::new();
+    for (f, tool, inflate) in [
+        ("ros/turtlebot3/map.yaml", 0.3, 0.0),
+        ("ros/depot/depot.yaml", 0.3, 0.0),
+        ("coverage/grid.yaml", 0.25, 0.05),
+    ] {
+        let map = load(&dir.join(f), &LoadOptions::default()).unwrap();
+        let meta = map.meta.unwrap();
+        let opts = ReduceOptions {
+            tool_cells: tool_cells_for(tool, meta.resolution_m).unwrap(),
+            inflate_cells: inflate_cells_for(inflate, meta.resolution_m).unwrap(),
+            ..ReduceOptions::default()
+        };
+        let r = reduce(&map.grid, Some(&meta), &opts).unwrap();
+        let start = start_in_largest_area(&r.grid).unwrap();
+        v.push(Case {
+            name: format!("{} at {tool} m", f.rsplit('/').next().unwrap_or(f)),
+            grid: r.grid,
+            start,
+            target: Target::Ratio(1.04),
+        });
     }
     v
 }
@@ -233,6 +267,15 @@ fn exact_on_trees() {
         );
         let (_, r, _) = run("best", &c, &PlanOptions::default());
         assert!((r.total_path - tree_optimum(&c)).abs() < 1e-9, "{}", c.name);
+        // the cut-cell bound is that optimum on trees
+        let forced =
+            boustro::metrics::revisit_lower_bound(&c.grid, c.start, boustro::Connectivity::Eight);
+        assert_eq!(
+            r.lower_bound + forced as f64,
+            tree_optimum(&c),
+            "{}",
+            c.name
+        );
     }
 }
 
@@ -292,9 +335,9 @@ fn table() {
         ..PlanOptions::default()
     };
     println!(
-        "| map | cells | paper len/LB | paper turns | paper ms | best cov % | best len/LB | best turns | best ms | target |"
+        "| map | cells | paper len/LB | paper turns | paper ms | best cov % | best len/LB | best turns | best ms | target | LB'/LB | best len/LB' |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut missed = Vec::new();
     let only = std::env::var("BEST_ONLY").unwrap_or_default();
     for c in cases.iter().filter(|c| c.name.contains(only.as_str())) {
@@ -310,8 +353,10 @@ fn table() {
             }
             None => "-".to_string(),
         };
+        let forced = boustro::metrics::revisit_lower_bound(&c.grid, c.start, opts.connectivity);
+        let tight = rb.lower_bound + forced as f64;
         println!(
-            "| {} | {} | {:.4} | {} | {:.3} | {:.1} | {:.4} | {} | {:.3} | {} |",
+            "| {} | {} | {:.4} | {} | {:.3} | {:.1} | {:.4} | {} | {:.3} | {} | {:.4} | {:.4} |",
             c.name,
             rb.reachable_cells,
             rp.length_over_lower_bound,
@@ -321,7 +366,9 @@ fn table() {
             rb.length_over_lower_bound,
             rb.turns,
             tb.as_secs_f64() * 1e3,
-            target
+            target,
+            tight / rb.lower_bound,
+            rb.total_path / tight
         );
     }
     println!("missed: {missed:?}");

@@ -252,6 +252,17 @@ fn check_planners(g: &Grid, start: Cell, conn: Connectivity) -> Result<(), TestC
             );
         } else {
             prop_assert!(v.is_valid(), "{}: {}\n{:?}", name, v.summary(), g);
+            // a legal cover walk makes at least the revisits its cut cells force
+            let r = Report::new(g, &plan.path);
+            let forced = boustro::metrics::revisit_lower_bound(g, start, conn);
+            prop_assert!(
+                r.revisits >= forced,
+                "{}: {} revisits, the bound says {}\n{:?}",
+                name,
+                r.revisits,
+                forced,
+                g
+            );
         }
 
         let r = Report::new(g, &plan.path);

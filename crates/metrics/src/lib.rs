@@ -39,6 +39,9 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+mod bound;
+
+pub use bound::revisit_lower_bound;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
 use serde::{Deserialize, Serialize};

@@ -182,6 +182,8 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     } else {
         &variants[..]
     };
+    // the length variant's order, for the continuation below
+    let mut shortest: Option<(bool, Vec<u32>)> = None;
     for &(turn, turn_links, per_cell, descend_all) in variants {
         let (per_cell, descend_all) = if tier == Tier::Medium {
             (per_cell / 20.0, false)
@@ -219,6 +221,9 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         };
         let kicks = kicks_for(b.count, per_cell);
         tsp::improve(m, &mut ids, false, &params, kicks);
+        if shortest.is_none() {
+            shortest = Some((flip, ids.clone()));
+        }
         let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
         let w = expand(b, &seq, search);
         walks.push(finish(
@@ -229,6 +234,41 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             search,
             flip,
         ));
+    }
+    // continuation from the shortest order to fewer turns, a little at a time: walks
+    // between the shortest and the low-turn variants, each a short step from the last
+    if let Some((flip, mut ids)) = shortest {
+        let (b, m, search) = if flip {
+            (&t_board, &mut m_cols, &mut t_search)
+        } else {
+            (board, &mut m_rows, &mut search)
+        };
+        for &(turn, per_cell) in CONTINUATION {
+            let params = tsp::Params {
+                turn,
+                turn_links: true,
+                ..base
+            };
+            let kicks = kicks_for(
+                b.count,
+                if tier == Tier::Medium {
+                    per_cell / 20.0
+                } else {
+                    per_cell
+                },
+            );
+            tsp::improve(m, &mut ids, false, &params, kicks);
+            let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
+            let w = expand(b, &seq, search);
+            walks.push(finish(
+                b,
+                w,
+                b.pos(if flip { t_start } else { start }),
+                opts,
+                search,
+                flip,
+            ));
+        }
     }
     // the constructions themselves, unimproved, as low-turn fallbacks
     for w in rows.iter().skip(rows.len() - 1) {
@@ -246,6 +286,9 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     }
     walks
 }
+
+/// (turn cost, kicks per cell) of the steps of the continuation from the shortest walk.
+const CONTINUATION: &[(u32, f64)] = &[(8, 0.05), (15, 0.1), (30, 0.1)];
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
