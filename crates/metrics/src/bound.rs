@@ -7,8 +7,8 @@
 //! is visited at least `k` times (`k + 1` if the walk ends on the start's side), which is
 //! `k - 1` or `k` visits more than once. Summed over all cut cells, with the end placed in
 //! the cell that saves the most (the one inside the most such groups), this is the
-//! fewest revisits any cover walk makes; each visit is one more step of length at least
-//! 1. On a tree (one-wide corridors) the bound is `2 (n - 1) - eccentricity(start)`, the
+//! fewest revisits any cover walk makes; each visit is one more step, of length at
+//! least one. On a tree (one-wide corridors) the bound is `2 (n - 1) - eccentricity(start)`, the
 //! exact optimum; on a map without cut cells it is `reachable - 1`.
 //!
 //! The cut cells come from one iterative depth-first search (Hopcroft-Tarjan low points)
