@@ -33,6 +33,7 @@
 //! look-ups (never iterated).
 
 mod board;
+mod cells;
 mod greedy;
 mod sweep;
 mod tree;
@@ -155,14 +156,35 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         .iter()
         .map(|&k| greedy::walk(board, s, k, &mut search))
         .collect();
+    let seq = cells::order(board, s, &mut search);
+    rows.push(expand(board, &seq, &mut search));
     rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();
     let t_start = Cell::new(start.col, start.row);
     let t_reach = reachable(&t_grid, t_start);
     let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
-    let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_board.pos(t_start), &mut t_search)];
+    let t_s = t_board.pos(t_start);
+    let t_seq = cells::order(&t_board, t_s, &mut t_search);
+    let cols: Vec<Vec<usize>> = vec![
+        sweep::walk(&t_board, t_s, &mut t_search),
+        expand(&t_board, &t_seq, &mut t_search),
+    ];
 
+    if std::env::var_os("BEST_DEBUG").is_some() {
+        for (b, w) in rows
+            .iter()
+            .map(|w| (board, w))
+            .chain(cols.iter().map(|w| (&t_board, w)))
+        {
+            let cells: Vec<Cell> = w.iter().map(|&p| b.cell(p)).collect();
+            let (l, t) = score(&cells);
+            eprintln!(
+                "  construction len/LB {:.4} turns {t}",
+                l / (b.count as f64 - 1.0)
+            );
+        }
+    }
     // (turn cost, start moves at turns too, kicks per cell, descend every construction)
     // The same candidates whatever `turn_weight` is, so that a larger weight can only
     // pick a walk with as few turns or fewer: length first (a turn is a tie-break worth

@@ -295,6 +295,27 @@ pub(crate) fn improve(
     };
     let mut undo: Vec<Move> = Vec::new();
     for _ in 0..kicks {
+        if next() % 3 == 0 {
+            // a run kick: the run of unit steps after a transition, moved whole
+            let i = 1 + (next() as usize) % (last.max(2) - 1);
+            if let Some(mv) = t.run_kick(m, i) {
+                undo.clear();
+                let mut total = t.delta(m, mv);
+                let touched = t.apply(mv);
+                undo.push(t.inverse(mv));
+                for c in touched {
+                    t.enqueue(c);
+                }
+                total += t.descend(m, Some(&mut undo), 200);
+                if total > 0 {
+                    while let Some(u) = undo.pop() {
+                        t.apply(u);
+                    }
+                    t.clear_queue();
+                }
+            }
+            continue;
+        }
         // a wasteful link near a random position
         let mut i = 1 + (next() as usize) % (last.max(2) - 1);
         let mut tries = 0;
@@ -643,6 +664,7 @@ impl Tour<'_> {
                     eval(m, p.saturating_sub(2), p + 1) + eval(m, q - 1, (q + 2).min(n - 1))
                 }
             }
+            Move::Chain { len, .. } if len > LONG_CHAIN => self.delta_long(m, mv),
             Move::Chain { s, len, k, rev } => {
                 let e = s + len - 1;
                 let lo = s.min(k + 1).saturating_sub(2);
@@ -677,6 +699,49 @@ impl Tour<'_> {
         }
     }
 
+    /// [`Tour::delta`] for a chain longer than [`LONG_CHAIN`] (kicks only): the removal
+    /// and the insertion as three windows of four cells when they are apart, else the
+    /// whole stretch between them.
+    fn delta_long(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let Move::Chain { s, len, k, rev } = mv else {
+            return 0;
+        };
+        let n = self.n();
+        let turn = self.params.turn;
+        let e = s + len - 1;
+        let at = |j: isize| -> Option<u32> {
+            (j >= 0 && (j as usize) < n).then(|| self.seq[j as usize])
+        };
+        let run = |js: &[isize]| -> Vec<u32> { js.iter().filter_map(|&j| at(j)).collect() };
+        let (si, ei, ki) = (s as isize, e as isize, k as isize);
+        let apart = ki >= ei + 4 || ki + 5 <= si;
+        if apart {
+            // only the links at s-1, e, k and the turns at s-1, s, e, e+1, k, k+1 change
+            // (into links at s-1, k, the chain's far end, and turns at s-1, e+1, k, the
+            // chain's two ends, k+1): each window of four holds one changed link with the
+            // turns at its ends, and the chain's inner links and turns stay (a reversal
+            // keeps every turn, since a turn is a change of heading either way round)
+            let (x0, x1, y1, y0) = if rev {
+                (ei, ei - 1, si + 1, si)
+            } else {
+                (si, si + 1, ei - 1, ei)
+            };
+            let before = local(m, &run(&[si - 2, si - 1, si, si + 1]), turn, false)
+                + local(m, &run(&[ei - 1, ei, ei + 1, ei + 2]), turn, false)
+                + local(m, &run(&[ki - 1, ki, ki + 1, ki + 2]), turn, false);
+            let after = local(m, &run(&[si - 2, si - 1, ei + 1, ei + 2]), turn, true)
+                + local(m, &run(&[ki - 1, ki, x0, x1]), turn, true)
+                + local(m, &run(&[y1, y0, ki + 1, ki + 2]), turn, true);
+            return after - before;
+        }
+        let lo = s.min(k + 1).saturating_sub(2);
+        let hi = (e.max(k + 1) + 2).min(n - 1);
+        let before = &self.seq[lo..=hi];
+        let mut moved = before.to_vec();
+        apply_chain(&mut moved, s - lo, len, k - lo, rev);
+        local(m, &moved, turn, true) - local(m, before, turn, false)
+    }
+
     /// Apply a move; returns the cells whose links changed.
     fn apply(&mut self, mv: Move) -> Vec<u32> {
         let n = self.n();
@@ -697,19 +762,7 @@ impl Tour<'_> {
             Move::Chain { s, len, k, rev } => {
                 let e = s + len - 1;
                 let t = pick(self.seq, &[s - 1, s, e, e + 1, k, k + 1]);
-                let (lo, hi) = if k > e {
-                    self.seq[s..=k].rotate_left(len);
-                    if rev {
-                        self.seq[k + 1 - len..=k].reverse();
-                    }
-                    (s, k)
-                } else {
-                    self.seq[k + 1..=e].rotate_right(len);
-                    if rev {
-                        self.seq[k + 1..k + 1 + len].reverse();
-                    }
-                    (k + 1, e)
-                };
+                let (lo, hi) = apply_chain(self.seq, s, len, k, rev);
                 for j in lo..=hi {
                     if !(closed && j == n - 1) {
                         self.at[self.seq[j] as usize] = j as u32;
@@ -723,6 +776,60 @@ impl Tour<'_> {
     fn pos(&self, c: u32) -> Option<usize> {
         let j = self.at[c as usize];
         (j != NONE).then_some(j as usize)
+    }
+
+    /// The best place (even if worse) for the run of unit steps that follows the first
+    /// transition (a link longer than a diagonal step) at or after position `i`: next to
+    /// a neighbour of either end of the run, either way round. `None` if there is none.
+    fn run_kick(&self, m: &mut Metric<'_>, i: usize) -> Option<Move> {
+        let last = self.last;
+        let mut i = i;
+        let mut tries = 0;
+        while i + 1 <= last && m.d(self.seq[i], self.seq[i + 1]) <= DIAGONAL {
+            i += 1;
+            tries += 1;
+            if tries > 64 {
+                return None;
+            }
+        }
+        let s = i + 1;
+        if s > last {
+            return None;
+        }
+        let mut e = s;
+        while e < last && e + 1 - s < MAX_RUN && m.d(self.seq[e], self.seq[e + 1]) <= DIAGONAL {
+            e += 1;
+        }
+        let len = e + 1 - s;
+        if len < 2 {
+            return None;
+        }
+        let w = self.params.window;
+        let mut best: Option<(i64, Move)> = None;
+        for end in [self.seq[s], self.seq[e]] {
+            let near: Vec<u32> = m
+                .neighbours(end)
+                .iter()
+                .take_while(|&&(_, d)| d <= DIAGONAL)
+                .map(|&(c, _)| c)
+                .collect();
+            for c in near {
+                let Some(j) = self.pos(c) else { continue };
+                for k in [j, j.wrapping_sub(1)] {
+                    if k >= self.n() || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > w {
+                        continue;
+                    }
+                    for rev in [false, true] {
+                        let mv = Move::Chain { s, len, k, rev };
+                        let d = self.delta(m, mv);
+                        if best.is_none_or(|(b, _)| d < b) {
+                            best = Some((d, mv));
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|(_, mv)| mv)
     }
 
     /// An improving move that removes the wasteful link after position `i`.
@@ -854,6 +961,31 @@ impl Tour<'_> {
     }
 }
 
+/// Move the chain `s..s+len` of `seq` to after position `k` (reversed if `rev`); returns
+/// the range of positions that changed.
+fn apply_chain(seq: &mut [u32], s: usize, len: usize, k: usize, rev: bool) -> (usize, usize) {
+    let e = s + len - 1;
+    if k > e {
+        seq[s..=k].rotate_left(len);
+        if rev {
+            seq[k + 1 - len..=k].reverse();
+        }
+        (s, k)
+    } else {
+        seq[k + 1..=e].rotate_right(len);
+        if rev {
+            seq[k + 1..k + 1 + len].reverse();
+        }
+        (k + 1, e)
+    }
+}
+
+/// Longest run a run kick moves.
+const MAX_RUN: usize = 48;
+
+/// Chains longer than this (moved by run kicks only) get [`Tour::delta_long`].
+const LONG_CHAIN: usize = 10;
+
 /// The objective of an order (length in step-cost units plus `turn` per turn).
 pub(crate) fn objective(m: &mut Metric<'_>, seq: &[u32], turn: u32) -> i64 {
     local(m, seq, turn, false)
@@ -909,7 +1041,7 @@ mod tests {
         let n = m.len();
         let base: Vec<u32> = (0..n as u32).collect();
         let mut x = 12345u64;
-        for _ in 0..400 {
+        for _ in 0..1500 {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
@@ -934,7 +1066,12 @@ mod tests {
                 let q = p + 1 + r(16) % (n - 1 - p);
                 Move::Reverse(p, q)
             } else {
-                let len = 1 + r(8) % 3;
+                // short chains (the descent's) and long ones (the run kicks')
+                let len = if r(40) % 3 == 0 {
+                    LONG_CHAIN + 1 + r(8) % 12
+                } else {
+                    1 + r(8) % 3
+                };
                 let s = 1 + r(12) % (n - len - 1);
                 let k = r(20) % n;
                 if k + 1 >= s && k < s + len {
