@@ -33,7 +33,6 @@
 //! look-ups (never iterated).
 
 mod board;
-mod cells;
 mod greedy;
 mod sweep;
 mod tree;
@@ -156,8 +155,6 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         .iter()
         .map(|&k| greedy::walk(board, s, k, &mut search))
         .collect();
-    let seq = cells::order(board, s, &mut search);
-    rows.push(expand(board, &seq, &mut search));
     rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();
     let t_start = Cell::new(start.col, start.row);
@@ -165,11 +162,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
     let t_s = t_board.pos(t_start);
-    let t_seq = cells::order(&t_board, t_s, &mut t_search);
-    let cols: Vec<Vec<usize>> = vec![
-        sweep::walk(&t_board, t_s, &mut t_search),
-        expand(&t_board, &t_seq, &mut t_search),
-    ];
+    let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
 
     if std::env::var_os("BEST_DEBUG").is_some() {
         for (b, w) in rows
