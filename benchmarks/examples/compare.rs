@@ -1,7 +1,7 @@
-//! Our planners (`paper`, `best`) against the grid coverage planners of the crate
-//! `rust_robotics_planning` 0.1.0 (a dev-dependency), on the paper maps H1-H3, the shared
-//! benchmark maps and a seeded generated family; writes Markdown to `--out FILE` (default
-//! stdout). `cargo xtask compare` runs it to write `docs/planners.md`.
+//! Our planners (`paper`, `best`, and `best` at `Effort::Fast`) against the grid coverage
+//! planners of the crate `rust_robotics_planning` 0.1.0 (a dev-dependency), on the paper
+//! maps H1-H3, the shared benchmark maps, indoor robot maps reduced to robot-sized cells
+//! and a seeded generated family; writes Markdown to `--out FILE` (default stdout). `cargo xtask compare` runs it to write `docs/planners.md`.
 //!
 //! `cargo run --release -p boustro-benchmarks --example compare -- --out docs/planners.md`
 //!
@@ -13,8 +13,10 @@
 use boustro::astar::bfs_steps;
 use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
-use boustro::metrics::{Report, Validation, validate};
-use boustro::{Cell, Connectivity, CoveragePath, Grid, PlanOptions, default_start, planner};
+use boustro::metrics::{Report, Validation, revisit_lower_bound, validate};
+use boustro::{
+    Cell, Connectivity, CoveragePath, Effort, Grid, PlanOptions, default_start, planner,
+};
 use boustro_benchmarks::shared_maps;
 use rust_robotics_planning::coverage_planning::{
     CoverageGrid, boustrophedon_coverage, spiral_coverage,
@@ -37,8 +39,10 @@ const SLOW: Duration = Duration::from_millis(100);
 /// The planners compared, in table order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Who {
-    /// One of ours, by registry name.
+    /// One of ours, by registry name, with the default options.
     Ours(&'static str),
+    /// `best` at `Effort::Fast` (`--effort fast`).
+    BestFast,
     /// `wavefront_cpp::wavefront_cpp`.
     Wavefront,
     /// `spiral_spanning_tree_cpp::SpiralSpanningTreePlanner`.
@@ -49,9 +53,10 @@ enum Who {
     RrpSpiral,
 }
 
-const WHO: [Who; 6] = [
+const WHO: [Who; 7] = [
     Who::Ours("paper"),
     Who::Ours("best"),
+    Who::BestFast,
     Who::Wavefront,
     Who::SpiralStc,
     Who::RrpBoustrophedon,
@@ -62,6 +67,7 @@ impl Who {
     fn name(self) -> &'static str {
         match self {
             Who::Ours(n) => n,
+            Who::BestFast => "best-fast",
             Who::Wavefront => "wavefront",
             Who::SpiralStc => "spiral-STC",
             Who::RrpBoustrophedon => "rrp-boustrophedon",
@@ -70,7 +76,22 @@ impl Who {
     }
 
     fn is_peer(self) -> bool {
-        !matches!(self, Who::Ours(_))
+        !matches!(self, Who::Ours(_) | Who::BestFast)
+    }
+
+    /// For ours: the registry name and the options.
+    fn ours(self) -> Option<(&'static str, PlanOptions)> {
+        match self {
+            Who::Ours(n) => Some((n, PlanOptions::default())),
+            Who::BestFast => Some((
+                "best",
+                PlanOptions {
+                    effort: Effort::Fast,
+                    ..PlanOptions::default()
+                },
+            )),
+            _ => None,
+        }
     }
 }
 
@@ -81,6 +102,8 @@ struct Case {
     grid: Grid,
     start: Cell,
     start_rule: &'static str,
+    /// How the map was made, for the Maps section (robot maps only).
+    how: Option<String>,
 }
 
 /// What one planner did on one map.
@@ -107,10 +130,11 @@ fn prepare<'a>(who: Who, grid: &'a Grid, start: Cell) -> Result<(Run<'a>, String
     let rows = grid.rows() as usize;
     let cols = grid.cols() as usize;
     match who {
-        Who::Ours(name) => {
+        Who::Ours(_) | Who::BestFast => {
+            let (name, opts) = who.ours().ok_or("not one of ours")?;
             let p = planner(name).ok_or_else(|| format!("no planner {name}"))?;
             let run: Run<'a> = Box::new(move || {
-                p.plan(grid, start, &PlanOptions::default())
+                p.plan(grid, start, &opts)
                     .map(|plan| plan.path.cells)
                     .map_err(|e| e.to_string())
             });
@@ -374,6 +398,7 @@ fn cases(root: &Path) -> Result<(Vec<Case>, Vec<String>), String> {
             start: start.ok_or("no free cell")?,
             grid,
             start_rule,
+            how: None,
         });
     }
     match shared_maps() {
@@ -392,11 +417,18 @@ fn cases(root: &Path) -> Result<(Vec<Case>, Vec<String>), String> {
                     start: default_start(&grid).ok_or("no free cell")?,
                     grid,
                     start_rule: "`boustro::default_start` (lower left)",
+                    how: None,
                 });
+            }
+            match robot_maps(&dir) {
+                Ok(robot) => v.extend(robot),
+                Err(why) => skipped.push(format!(
+                    "The indoor robot maps are skipped: {why}."
+                )),
             }
         }
         None => skipped.push(
-            "The shared maps (`$BOUSTRO_SHARED_MAPS`, default `../shared/maps`) were not found: the 32x32 maps and den312d are skipped.".to_string(),
+            "The shared maps (`$BOUSTRO_SHARED_MAPS`, default `../shared/maps`) were not found: the 32x32 maps, den312d and the indoor robot maps are skipped.".to_string(),
         ),
     }
     // the same generator parameters as crates/boustro/tests/best.rs
@@ -431,10 +463,67 @@ fn cases(root: &Path) -> Result<(Vec<Case>, Vec<String>), String> {
                 start: generate::start_in_largest_component(&grid).ok_or("no free cell")?,
                 grid,
                 start_rule: "`generate::start_in_largest_component`",
+                how: None,
             });
         }
     }
     Ok((v, skipped))
+}
+
+/// The ROS/PNG maps of the shared folder at robot-sized cells, loaded and reduced as
+/// `crates/boustro/tests/best.rs` (`robot_maps`) does; an error if one is missing.
+fn robot_maps(dir: &Path) -> Result<Vec<Case>, String> {
+    use boustro::robot::reduce::{ReduceOptions, inflate_cells_for, reduce, tool_cells_for};
+    use boustro::robot::{LoadOptions, load, start_in_largest_area};
+    let mut v = Vec::new();
+    for (name, f, tool, inflate) in [
+        ("turtlebot3", "ros/turtlebot3/map.yaml", 0.3, 0.0),
+        ("depot", "ros/depot/depot.yaml", 0.3, 0.0),
+        ("coverage grid", "coverage/grid.yaml", 0.25, 0.05),
+    ] {
+        let path = dir.join(f);
+        if !path.is_file() {
+            return Err(format!("`{f}` was not found in the shared maps"));
+        }
+        let e = |e: boustro::robot::LoadError| format!("`{f}`: {e}");
+        let map = load(&path, &LoadOptions::default()).map_err(e)?;
+        let meta = map.meta.ok_or(format!("`{f}` has no resolution"))?;
+        let opts = ReduceOptions {
+            tool_cells: tool_cells_for(tool, meta.resolution_m).map_err(e)?,
+            inflate_cells: inflate_cells_for(inflate, meta.resolution_m).map_err(e)?,
+            ..ReduceOptions::default()
+        };
+        let r = reduce(&map.grid, Some(&meta), &opts).map_err(e)?;
+        let start = start_in_largest_area(&r.grid).ok_or(format!("`{f}` has no free cell"))?;
+        let k = opts.tool_cells;
+        let how = format!(
+            "`{f}`, {} x {} cells of {} m; tool {tool} m ({k} x {k} fine cells per cell), {}; {} of {} fine free cells lie in no free cell",
+            r.fine_rows,
+            r.fine_cols,
+            meta.resolution_m,
+            if opts.inflate_cells == 0 {
+                "no inflation".to_string()
+            } else {
+                format!(
+                    "obstacles inflated by {inflate} m ({} fine cell{}, {} free cells blocked)",
+                    opts.inflate_cells,
+                    if opts.inflate_cells == 1 { "" } else { "s" },
+                    r.inflated
+                )
+            },
+            r.uncoverable,
+            r.fine_free
+        );
+        v.push(Case {
+            family: "indoor robot maps (ROS/PNG at robot-sized cells)",
+            name: format!("{name} at {tool} m"),
+            grid: r.grid,
+            start,
+            start_rule: "lower-left cell of the largest free area (`boustro::robot::start_in_largest_area`)",
+            how: Some(how),
+        });
+    }
+    Ok(v)
 }
 
 /// `2 (n - 1) - eccentricity(start)`: the optimum on a tree (every edge twice, except
@@ -459,26 +548,45 @@ fn cell_text(o: &Outcome) -> String {
 }
 
 fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> String {
+    // per map: the reachable cells (from the first walk judged), LB = reachable - 1 and
+    // LB' = LB + the revisits cut cells force
+    let reachable: Vec<usize> = results
+        .iter()
+        .map(|r| {
+            r.iter()
+                .find_map(|o| match o {
+                    Outcome::Ran { report, .. } => Some(report.reachable_cells),
+                    _ => None,
+                })
+                .unwrap_or(0)
+        })
+        .collect();
+    let lb: Vec<usize> = reachable.iter().map(|n| n.saturating_sub(1)).collect();
+    let lb2: Vec<usize> = cases
+        .iter()
+        .zip(&lb)
+        .map(|(c, &lb)| lb + revisit_lower_bound(&c.grid, c.start, Connectivity::Eight))
+        .collect();
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(w, "# Planners compared\n");
     let _ = writeln!(
         w,
-        "Generated by `cargo xtask compare` (`benchmarks/examples/compare.rs`); do not edit by hand. Our planners `paper` (the paper's method) and `best`, against the grid coverage planners of the crate [`rust_robotics_planning`](https://crates.io/crates/rust_robotics_planning) 0.1.0 (a dev-dependency of `boustro-benchmarks`), on the same maps from the same starts. Every walk, ours and the peers', goes through the same independent validator (`boustro::metrics::validate`) and `Report`; the peers' jumps, corner cuts and obstacle entries are counted and shown, not repaired.\n"
+        "Generated by `cargo xtask compare` (`benchmarks/examples/compare.rs`); do not edit by hand. Our planners `paper` (the paper's method), `best`, and `best-fast` (`best` at `--effort fast`, `PlanOptions {{ effort: Effort::Fast, .. }}`: greedy cover walks only, no local search: about linear time), against the grid coverage planners of the crate [`rust_robotics_planning`](https://crates.io/crates/rust_robotics_planning) 0.1.0 (a dev-dependency of `boustro-benchmarks`), on the same maps from the same starts. Every walk, ours and the peers', goes through the same independent validator (`boustro::metrics::validate`) and `Report`; the peers' jumps, corner cuts and obstacle entries are counted and shown, not repaired.\n"
     );
     for note in skipped {
         let _ = writeln!(w, "> {note}\n");
     }
     let _ = writeln!(
         w,
-        "- **coverage %**: distinct free cells visited, of the free cells reachable from the start (4-connected flood fill of the validator).\n- **length**: the walked length, every move counted by its straight-line length (1, √2, or longer for a jump).\n- **length / LB**: length over the lower bound LB = reachable free cells - 1 (every cell entered once by a unit step). On tree mazes no walk comes near LB; their optimum is given under their table.\n- **turns**: changes of heading between consecutive moves.\n- **time**: wall clock of the planning call alone (map conversion excepted), release build, median of {RUNS} runs, or 1 run when the first takes over {} ms; the project machine has 2 shared cores, so times are indicative. Only this column changes between runs.\n- **jumps**: moves to a cell that is not one of the 8 neighbours (standing still included); **corner cuts**: diagonal moves past a blocked orthogonal cell; **obstacle entries**: moves onto a blocked cell or off the map. All walks are judged as 8-connected without corner cutting, the rule our planners follow.\n",
+        "- **coverage %**: distinct free cells visited, of the free cells reachable from the start (4-connected flood fill of the validator).\n- **length**: the walked length, every move counted by its straight-line length (1, √2, or longer for a jump).\n- **length / LB**: length over the lower bound LB = reachable free cells - 1 (every cell entered once by a unit step). On tree mazes no walk comes near LB; their optimum is given under their table.\n- **LB'**: LB' = LB + the revisits forced by cut cells (articulation points of the legal-step graph, such as one-wide doors): each must be passed again for every dead-end part beyond it, except the part the walk ends in; exact on tree mazes (`boustro::metrics::revisit_lower_bound`). A walk at LB' is provably optimal; length / LB above 1 by LB'/LB is unavoidable.\n- **turns**: changes of heading between consecutive moves.\n- **time**: wall clock of the planning call alone (map conversion excepted), release build, median of {RUNS} runs, or 1 run when the first takes over {} ms; the project machine has 2 shared cores, so times are indicative. Only this column changes between runs.\n- **jumps**: moves to a cell that is not one of the 8 neighbours (standing still included); **corner cuts**: diagonal moves past a blocked orthogonal cell; **obstacle entries**: moves onto a blocked cell or off the map. All walks are judged as 8-connected without corner cutting, the rule our planners follow.\n",
         SLOW.as_millis()
     );
     // ---- summary ----
     let _ = writeln!(w, "## Summary\n");
     let _ = writeln!(
         w,
-        "Per map family, `best`'s mean length / LB, and `best`'s length over each other planner's on the same maps (geometric mean over the family's maps; below 1 means `best` is shorter). In brackets: the other planner's mean length / LB, and for peers their mean coverage and total illegal moves (jumps + corner cuts + obstacle entries) over the family. A peer's shorter walk is only comparable when its coverage is 100 % and it has no illegal move. Maps where a planner panicked, could not be run (n/a) or returned an empty walk are left out of its cell and counted after it. Generated maps use seeds {} and {} only: seed 1 was used while tuning `best` and is left out here.\n",
+        "Per map family, `best`'s mean length / LB and mean length / LB', and `best`'s length over each other planner's on the same maps (geometric mean over the family's maps; below 1 means `best` is shorter). In brackets: the other planner's mean length / LB, and for peers their mean coverage and total illegal moves (jumps + corner cuts + obstacle entries) over the family. A peer's shorter walk is only comparable when its coverage is 100 % and it has no illegal move. Maps where a planner panicked, could not be run (n/a) or returned an empty walk are left out of its cell and counted after it. Generated maps use seeds {} and {} only: seed 1 was used while tuning `best` and is left out here.\n",
         SEEDS[0], SEEDS[1]
     );
     let mut families: Vec<&str> = Vec::new();
@@ -491,12 +599,15 @@ fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> Str
         .iter()
         .position(|&x| x == Who::Ours("best"))
         .unwrap_or(1);
-    let _ = write!(w, "| family | maps | best length / LB |");
+    let _ = write!(
+        w,
+        "| family | maps | best length / LB | best length / LB' |"
+    );
     for who in WHO.iter().filter(|&&x| x != Who::Ours("best")) {
         let _ = write!(w, " best / {} |", who.name());
     }
     let _ = writeln!(w);
-    let _ = write!(w, "|---|---:|---:|");
+    let _ = write!(w, "|---|---:|---:|---:|");
     for _ in 1..WHO.len() {
         let _ = write!(w, "---|");
     }
@@ -515,15 +626,32 @@ fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> Str
             .iter()
             .filter_map(|&i| ran(best, i).map(|(r, _)| r.length_over_lower_bound))
             .collect();
-        let _ = write!(
-            w,
-            "| {fam} | {} | {} |",
-            idx.len(),
-            if best_lb.len() == idx.len() {
-                format!("{:.3}", best_lb.iter().sum::<f64>() / best_lb.len() as f64)
+        // over LB', as `Report` does over LB: 1 when the bound is 0
+        let best_lb2: Vec<f64> = idx
+            .iter()
+            .filter_map(|&i| {
+                ran(best, i).map(|(r, _)| {
+                    if lb2[i] > 0 {
+                        r.total_path / lb2[i] as f64
+                    } else {
+                        1.0
+                    }
+                })
+            })
+            .collect();
+        let mean = |v: &[f64]| {
+            if v.len() == idx.len() {
+                format!("{:.3}", v.iter().sum::<f64>() / v.len() as f64)
             } else {
                 "incomplete".to_string()
             }
+        };
+        let _ = write!(
+            w,
+            "| {fam} | {} | {} | {} |",
+            idx.len(),
+            mean(&best_lb),
+            mean(&best_lb2)
         );
         for (k, who) in WHO.iter().enumerate() {
             if k == best {
@@ -591,28 +719,34 @@ fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> Str
     );
     // ---- maps ----
     let _ = writeln!(w, "## Maps\n");
-    let _ = writeln!(
-        w,
-        "| map | family | size | free | reachable | LB | start | start rule |\n|---|---|---|---:|---:|---:|---|---|"
-    );
-    for (i, c) in cases.iter().enumerate() {
-        let reachable = results[i]
-            .iter()
-            .find_map(|o| match o {
-                Outcome::Ran { report, .. } => Some(report.reachable_cells),
-                _ => None,
-            })
-            .unwrap_or(0);
+    let robot: Vec<&Case> = cases.iter().filter(|c| c.how.is_some()).collect();
+    if !robot.is_empty() {
         let _ = writeln!(
             w,
-            "| {} | {} | {} x {} | {} | {} | {} | {} | {} |",
+            "The {} are ROS `map_server` maps (YAML and PGM; the coverage grid is a PNG with a YAML) from the shared maps folder, read by `boustro::robot::load` with its default options (unknown cells are not free) and reduced by `boustro::robot::reduce::reduce` to one cell per tool footprint: obstacles are first inflated by the given distance, and a cell is free only when all its fine cells are free, so a walk over the cells is a walk of the tool that never overlaps an obstacle (the same maps and options as `crates/boustro/tests/best.rs`). Fine free cells in no free cell are too narrow for the tool; coverage in the tables is of the reduced cells.\n",
+            robot[0].family
+        );
+        for c in &robot {
+            let _ = writeln!(w, "- {}: {}.", c.name, c.how.as_deref().unwrap_or(""));
+        }
+        let _ = writeln!(w);
+    }
+    let _ = writeln!(
+        w,
+        "| map | family | size | free | reachable | LB | LB' | start | start rule |\n|---|---|---|---:|---:|---:|---:|---|---|"
+    );
+    for (i, c) in cases.iter().enumerate() {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} x {} | {} | {} | {} | {} | {} | {} |",
             c.name,
             c.family,
             c.grid.rows(),
             c.grid.cols(),
             c.grid.free_count(),
-            reachable,
-            reachable.saturating_sub(1),
+            reachable[i],
+            lb[i],
+            lb2[i],
             c.start,
             c.start_rule
         );
@@ -735,7 +869,7 @@ fn main() -> ExitCode {
         let t_map = Instant::now();
         results.push(WHO.iter().map(|&who| measure(who, c)).collect::<Vec<_>>());
         eprintln!(
-            "{:<14} {:>8.0} ms",
+            "{:<24} {:>8.0} ms",
             c.name,
             t_map.elapsed().as_secs_f64() * 1e3
         );
