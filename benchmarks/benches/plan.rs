@@ -1,8 +1,8 @@
 //! Planning time: the paper maps H1-H3 and a 1000 x 1000 map with 20 % random obstacles,
-//! for the paper planner and the best planner.
+//! for the paper planner and the best planner (at its default and its fast effort).
 
 use boustro::grid::io::{ReadOptions, read_map};
-use boustro::{PlanOptions, default_start};
+use boustro::{Effort, PlanOptions, default_start};
 use boustro_benchmarks::random_map;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -10,19 +10,24 @@ use std::path::PathBuf;
 
 fn bench(c: &mut Criterion) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    let opts = PlanOptions::default();
-    let planners: Vec<&str> = ["paper", "best"]
-        .into_iter()
-        .filter(|p| boustro::planner(p).is_some())
-        .collect();
+    // (label, planner, options)
+    let with = |effort| PlanOptions {
+        effort,
+        ..PlanOptions::default()
+    };
+    let planners = [
+        ("paper", "paper", PlanOptions::default()),
+        ("best", "best", with(Effort::Normal)),
+        ("best-fast", "best", with(Effort::Fast)),
+    ];
     let mut group = c.benchmark_group("plan");
     for m in ["h1", "h2", "h3"] {
         let grid = read_map(&root.join(format!("maps/{m}.map")), ReadOptions::default())
             .expect("bundled map");
         let start = default_start(&grid).expect("free cell");
-        for p in &planners {
-            group.bench_function(format!("{p}/{m}"), |b| {
-                b.iter(|| black_box(boustro::plan(&grid, start, p, &opts).ok()))
+        for (label, p, opts) in &planners {
+            group.bench_function(format!("{label}/{m}"), |b| {
+                b.iter(|| black_box(boustro::plan(&grid, start, p, opts).ok()))
             });
         }
     }
@@ -31,9 +36,9 @@ fn bench(c: &mut Criterion) {
     let start = default_start(&grid).expect("free cell");
     let mut group = c.benchmark_group("plan-1000x1000-random20");
     group.sample_size(10);
-    for p in &planners {
-        group.bench_function(*p, |b| {
-            b.iter(|| black_box(boustro::plan(&grid, start, p, &opts).ok()))
+    for (label, p, opts) in &planners {
+        group.bench_function(*label, |b| {
+            b.iter(|| black_box(boustro::plan(&grid, start, p, opts).ok()))
         });
     }
     group.finish();

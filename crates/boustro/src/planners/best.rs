@@ -198,7 +198,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         &variants[..]
     };
     // the length variant's order, for the continuation below
-    let mut shortest: Option<(bool, Vec<u32>)> = None;
+    let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
     for &(turn, turn_links, per_cell, descend_all) in variants {
         let (per_cell, descend_all) = if tier == Tier::Medium {
             (per_cell / 20.0, false)
@@ -236,9 +236,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         };
         let kicks = kicks_for(b.count, per_cell);
         tsp::improve(m, &mut ids, false, &params, kicks);
-        if shortest.is_none() {
-            shortest = Some((flip, ids.clone()));
-        }
+        finals.push((flip, ids.clone()));
         let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
         let w = expand(b, &seq, search);
         walks.push(finish(
@@ -252,13 +250,17 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     }
     // continuation from the shortest order to fewer turns, a little at a time: walks
     // between the shortest and the low-turn variants, each a short step from the last
-    if let Some((flip, mut ids)) = shortest {
+    for &(from, steps) in CONTINUATION {
+        let Some((flip, ids)) = finals.get(from) else {
+            continue;
+        };
+        let (flip, mut ids) = (*flip, ids.clone());
         let (b, m, search) = if flip {
             (&t_board, &mut m_cols, &mut t_search)
         } else {
             (board, &mut m_rows, &mut search)
         };
-        for &(turn, per_cell) in CONTINUATION {
+        for &(turn, per_cell) in steps {
             let params = tsp::Params {
                 turn,
                 turn_links: true,
@@ -302,8 +304,9 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     walks
 }
 
-/// (turn cost, kicks per cell) of the steps of the continuation from the shortest walk.
-const CONTINUATION: &[(u32, f64)] = &[(8, 0.05), (15, 0.1), (30, 0.1)];
+/// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
+/// cell), each from the last.
+const CONTINUATION: &[(usize, &[(u32, f64)])] = &[(1, &[(10, 0.1), (6, 0.1)])];
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;

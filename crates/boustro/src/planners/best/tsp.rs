@@ -785,7 +785,7 @@ impl Tour<'_> {
         let last = self.last;
         let mut i = i;
         let mut tries = 0;
-        while i + 1 <= last && m.d(self.seq[i], self.seq[i + 1]) <= DIAGONAL {
+        while i < last && m.d(self.seq[i], self.seq[i + 1]) <= DIAGONAL {
             i += 1;
             tries += 1;
             if tries > 64 {
