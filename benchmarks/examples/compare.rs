@@ -832,6 +832,81 @@ fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> Str
     s
 }
 
+/// Turn weights of the curve.
+const WEIGHTS: [f64; 6] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0];
+
+/// One row of the turn-weight curve: a map and, per weight, (length / LB, turns).
+struct CurveRow {
+    name: String,
+    points: Vec<Option<(f64, usize)>>,
+}
+
+/// `best` on the first map of each family (tree mazes aside: they have one optimal walk)
+/// at every weight of [`WEIGHTS`]; a walk the validator rejects is left out (`None`).
+fn turn_curve(cases: &[Case]) -> Vec<CurveRow> {
+    let mut seen: Vec<&str> = Vec::new();
+    let mut rows = Vec::new();
+    let Some(best) = boustro::planner("best") else {
+        return rows;
+    };
+    for c in cases {
+        if seen.contains(&c.family) || c.family.starts_with("tree") {
+            continue;
+        }
+        seen.push(c.family);
+        let points = WEIGHTS
+            .iter()
+            .map(|&w| {
+                let opts = PlanOptions {
+                    turn_weight: w,
+                    ..PlanOptions::default()
+                };
+                let plan = best.plan(&c.grid, c.start, &opts).ok()?;
+                let v = validate(&c.grid, &plan.path, plan.length());
+                if !v.is_valid() {
+                    return None;
+                }
+                let r = Report::new(&c.grid, &plan.path);
+                Some((r.length_over_lower_bound, r.turns))
+            })
+            .collect();
+        rows.push(CurveRow {
+            name: c.name.clone(),
+            points,
+        });
+    }
+    rows
+}
+
+/// The curve as a markdown section.
+fn curve_section(w: &mut String, rows: &[CurveRow]) {
+    let _ = writeln!(w, "## Trading length for turns (`--turn-weight W`)\n");
+    let _ = writeln!(
+        w,
+        "`best` minimises `length + W x turns` over its candidate walks (W in cell lengths per turn; with W = 0 it takes the shortest walk, or one with fewer turns than `paper`'s if that is at most 5 % longer). The candidates do not depend on W, so a larger W never gives more turns. First map of each family, length / LB and turns:\n"
+    );
+    let mut head = String::from("| map |");
+    let mut rule = String::from("|---|");
+    for wt in WEIGHTS {
+        let _ = write!(head, " W = {wt} |");
+        rule.push_str("---|");
+    }
+    let _ = writeln!(w, "{head}\n{rule}");
+    for r in rows {
+        let mut line = format!("| {} |", r.name);
+        for p in &r.points {
+            match p {
+                Some((ratio, turns)) => {
+                    let _ = write!(line, " {ratio:.3} / {turns} |");
+                }
+                None => line.push_str(" invalid |"),
+            }
+        }
+        let _ = writeln!(w, "{line}");
+    }
+    let _ = writeln!(w);
+}
+
 fn join(a: &str, b: &str) -> String {
     if a.is_empty() {
         b.to_string()
@@ -874,7 +949,14 @@ fn main() -> ExitCode {
             t_map.elapsed().as_secs_f64() * 1e3
         );
     }
-    let doc = document(&cases, &results, &skipped);
+    let curve = turn_curve(&cases);
+    let mut doc = document(&cases, &results, &skipped);
+    // the curve after the summary
+    if let Some(at) = doc.find("## The peers and how they were run") {
+        let mut section = String::new();
+        curve_section(&mut section, &curve);
+        doc.insert_str(at, &section);
+    }
     match out {
         Some(path) => {
             // write atomically: a temporary file beside the target, then rename

@@ -306,7 +306,10 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last.
-const CONTINUATION: &[(usize, &[(u32, f64)])] = &[(1, &[(10, 0.1), (6, 0.1)])];
+const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
+    (0, &[(8, 0.05), (15, 0.1), (30, 0.1), (60, 0.1)]),
+    (1, &[(10, 0.1), (6, 0.1)]),
+];
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
