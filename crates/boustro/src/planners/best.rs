@@ -248,9 +248,16 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             flip,
         ));
     }
-    // continuation from the shortest order to fewer turns, a little at a time: walks
-    // between the shortest and the low-turn variants, each a short step from the last
-    for &(from, steps) in CONTINUATION {
+    // continuations: from the shortest order up to fewer turns and from the low-turn
+    // order down to shorter walks, a little at a time, each step from the last, to fill
+    // in walks between the variants (full budget only: on medium maps these turn-cost
+    // descents took 4x the time for a walk 2 % shorter)
+    let continuation = if tier == Tier::Full {
+        CONTINUATION
+    } else {
+        &[]
+    };
+    for &(from, steps) in continuation {
         let Some((flip, ids)) = finals.get(from) else {
             continue;
         };
@@ -266,14 +273,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
                 turn_links: true,
                 ..base
             };
-            let kicks = kicks_for(
-                b.count,
-                if tier == Tier::Medium {
-                    per_cell / 20.0
-                } else {
-                    per_cell
-                },
-            );
+            let kicks = kicks_for(b.count, per_cell);
             tsp::improve(m, &mut ids, false, &params, kicks);
             let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
             let w = expand(b, &seq, search);
