@@ -12,16 +12,22 @@
 //!   whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
 //!   transposed map, along columns;
 //! - improves their first-visit orders by 2-opt and Or-opt with neighbour lists and exact
-//!   distances, then by iterated local search from a fixed seed ([`tsp`]), under
-//!   `length + c * turns` for three turn costs `c` (a tie-break, half a step and about
-//!   two steps), giving walks from shortest to fewest turns;
+//!   distances, then by iterated local search from a fixed seed ([`tsp`]: chain kicks
+//!   near wasteful links, and run kicks that move a whole run of unit steps to a
+//!   neighbour of its ends), under `length + c * turns` for three turn costs `c` (a
+//!   tie-break, half a step and about two steps), giving walks from shortest to fewest
+//!   turns;
+//! - fills in walks between those by continuation: from the shortest order up through
+//!   turn costs 8, 15, 30, 60, and from the low-turn order down through 10 and 6, each
+//!   step a short local search from the last;
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
 //! Budget ([`Effort`], never the clock): `Fast` keeps the greedy walks as they come
 //! (both variants up to 200 000 reachable cells, the one without the cut test above),
 //! about linear time; `Normal` (the default) does everything above on maps of up to
-//! 20 000 reachable cells, two turn costs and a twentieth of the kicks up to 200 000,
-//! and falls back to `Fast` beyond; `Thorough` does everything at any size.
+//! 20 000 reachable cells, two turn costs, a twentieth of the kicks and no continuation
+//! up to 200 000, and falls back to `Fast` beyond; `Thorough` does everything at any
+//! size.
 //!
 //! Choice: with `turn_weight` 0, the shortest eligible walk with fewer turns than the
 //! paper's if it is at most 5 % longer than the shortest eligible walk, else the
