@@ -2,7 +2,8 @@
 //! never longer than `paper`, fewer turns than `paper`, deterministic.
 //!
 //! `cargo test -p boustro --release --test best -- --ignored --nocapture table` prints the
-//! comparison table.
+//! comparison table (`BEST_ONLY=NAME` for some maps, `BEST_EFFORT=fast|normal|thorough`,
+//! `BEST_DEBUG=1` also prints every candidate walk's length / LB and turns).
 
 use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
@@ -340,7 +341,22 @@ fn table() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut missed = Vec::new();
     let only = std::env::var("BEST_ONLY").unwrap_or_default();
+    let debug = std::env::var_os("BEST_DEBUG").is_some();
     for c in cases.iter().filter(|c| c.name.contains(only.as_str())) {
+        if debug {
+            // every candidate the choice is made from (the paper's last)
+            let scores = boustro::planners::Best
+                .candidate_scores(&c.grid, c.start, &opts)
+                .unwrap();
+            let lb = boustro::grid::components::reachable(&c.grid, c.start)
+                .iter()
+                .filter(|&&r| r)
+                .count() as f64
+                - 1.0;
+            for (len, turns) in scores {
+                eprintln!("  candidate len/LB {:.4} turns {turns}", len / lb);
+            }
+        }
         let (_, rp, tp) = run("paper", c, &opts);
         let (_, rb, tb) = run("best", c, &opts);
         let target = match meets(c, &rb) {

@@ -46,7 +46,7 @@ mod tsp;
 
 use crate::plan::{Effort, Plan, PlanError, PlanOptions, Planner, StageTimings, check_start};
 use board::{Board, Search};
-use boustro_decompose::{Segments, decompose};
+use boustro_decompose::Segments;
 use boustro_grid::components::reachable;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Grid};
@@ -70,16 +70,21 @@ impl Planner for Best {
         check_start(grid, start)?;
         let t0 = Instant::now();
         let reach = reachable(grid, start);
-        let segments = decompose(grid);
         let board = Board::new(grid, &reach, opts.connectivity);
         let decompose_time = t0.elapsed();
 
         let t1 = Instant::now();
         let mut candidates = candidates(grid, &board, start, opts);
-        // the paper's plan, as a floor
-        let paper = super::Paper.plan(grid, start, opts)?;
-        let (paper_len, paper_turns) = score(&paper.path.cells);
-        candidates.push(paper.path.cells);
+        // the paper's plan, as a floor (its segments and unreachable lists are ours too)
+        let Plan {
+            path: paper_path,
+            segments,
+            unreachable,
+            unreachable_segments,
+            ..
+        } = super::Paper.plan(grid, start, opts)?;
+        let (paper_len, paper_turns) = score(&paper_path.cells);
+        candidates.push(paper_path.cells);
         let cells = choose(candidates, paper_len, paper_turns, opts.turn_weight);
         let sequence_time = t1.elapsed();
 
@@ -88,15 +93,6 @@ impl Planner for Best {
         let order = order_of(&path);
         let transitions = t2.elapsed();
 
-        let unreachable = grid
-            .free_cells()
-            .filter(|&c| !reach[grid.index(c)])
-            .collect();
-        let unreachable_segments = segments
-            .iter()
-            .filter(|s| !reach[grid.index(s.first())])
-            .map(|s| s.id)
-            .collect();
         Ok(Plan {
             planner: self.name().to_string(),
             path,
@@ -110,6 +106,26 @@ impl Planner for Best {
                 transitions,
             },
         })
+    }
+}
+
+impl Best {
+    /// The (length, turns) of every candidate walk the planner chooses from, the
+    /// paper's plan last, in the order [`Planner::plan`] considers them: for studying the
+    /// choice (the `best` tests print them), not a stable interface.
+    #[doc(hidden)]
+    pub fn candidate_scores(
+        &self,
+        grid: &Grid,
+        start: Cell,
+        opts: &PlanOptions,
+    ) -> Result<Vec<(f64, usize)>, PlanError> {
+        check_start(grid, start)?;
+        let reach = reachable(grid, start);
+        let board = Board::new(grid, &reach, opts.connectivity);
+        let mut walks = candidates(grid, &board, start, opts);
+        walks.push(super::Paper.plan(grid, start, opts)?.path.cells);
+        Ok(walks.iter().map(|w| score(w)).collect())
     }
 }
 
@@ -170,20 +186,6 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     let t_s = t_board.pos(t_start);
     let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
 
-    if std::env::var_os("BEST_DEBUG").is_some() {
-        for (b, w) in rows
-            .iter()
-            .map(|w| (board, w))
-            .chain(cols.iter().map(|w| (&t_board, w)))
-        {
-            let cells: Vec<Cell> = w.iter().map(|&p| b.cell(p)).collect();
-            let (l, t) = score(&cells);
-            eprintln!(
-                "  construction len/LB {:.4} turns {t}",
-                l / (b.count as f64 - 1.0)
-            );
-        }
-    }
     // (turn cost, start moves at turns too, kicks per cell, descend every construction)
     // The same candidates whatever `turn_weight` is, so that a larger weight can only
     // pick a walk with as few turns or fewer: length first (a turn is a tie-break worth
@@ -322,12 +324,6 @@ const DEFAULT_TURN: u32 = 15;
 
 /// Rounds of iterated local search for a map of `count` reachable cells.
 fn kicks_for(count: usize, per_cell: f64) -> usize {
-    if let Some(k) = std::env::var("BEST_KICKS")
-        .ok()
-        .and_then(|v| v.parse().ok())
-    {
-        return k;
-    }
     ((count as f64 * per_cell) as usize).min(50_000)
 }
 
@@ -402,17 +398,6 @@ fn choose(
         .map(|c| {
             let (len, turns) = score(&c);
             (len, turns, c)
-        })
-        .inspect(|(l, t, c)| {
-            if std::env::var_os("BEST_DEBUG").is_some() {
-                let n = {
-                    let mut v = c.clone();
-                    v.sort();
-                    v.dedup();
-                    v.len()
-                };
-                eprintln!("  candidate len/LB {:.4} turns {t}", l / (n as f64 - 1.0));
-            }
         })
         .filter(|(len, _, _)| *len <= paper_len + 1e-9)
         .collect();
