@@ -191,7 +191,7 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
     // pick a walk with as few turns or fewer: length first (a turn is a tie-break worth
     // 1/29 of a step), a low-turn variant, and a very low-turn one.
     let variants: [(u32, bool, f64, bool); 3] = [
-        (1, false, 0.3, true),
+        (1, false, 5.0, true),
         (DEFAULT_TURN, true, 0.25, false),
         (4 * DEFAULT_TURN, true, 0.1, false),
     ];

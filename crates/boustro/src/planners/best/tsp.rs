@@ -201,17 +201,22 @@ impl<'b> Metric<'b> {
     }
 
     /// The exact geodesic distance in step-cost units (for links of the current order).
+    #[inline]
     pub fn d(&mut self, a: u32, b: u32) -> u32 {
         self.lookup(a, b, usize::MAX)
     }
 
     /// The distance if a bounded search finds it, else `FAR` (for proposed links: a
     /// move whose new link is that far is not worth making).
+    #[inline]
     pub fn d_new(&mut self, a: u32, b: u32) -> u32 {
         let limit = self.limit;
         self.lookup(a, b, limit)
     }
 
+    /// The distance from the box table when `b` is in `a`'s box, else from the memo or a
+    /// search ([`Metric::lookup_far`], kept out of line so that this stays small).
+    #[inline]
     fn lookup(&mut self, a: u32, b: u32, limit: usize) -> u32 {
         if a == b {
             return 0;
@@ -219,13 +224,18 @@ impl<'b> Metric<'b> {
         let (ra, ca) = self.rc[a as usize];
         let (rb, cb) = self.rc[b as usize];
         let (dr, dc) = (rb - ra, cb - ca);
-        if dr.abs() <= BOX && dc.abs() <= BOX {
+        if dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32 {
             let t = self.table
                 [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize];
             if t != u8::MAX {
                 return t as u32;
             }
         }
+        self.lookup_far(a, b, limit)
+    }
+
+    #[inline(never)]
+    fn lookup_far(&mut self, a: u32, b: u32, limit: usize) -> u32 {
         let key = if a < b { (a, b) } else { (b, a) };
         if let Some(&d) = self.memo.get(&key) {
             return d;
@@ -699,6 +709,36 @@ impl Tour<'_> {
         }
     }
 
+    /// The turns now at the cells whose turn can change under `mv` (the ends of the
+    /// links it replaces; inside a reversed stretch every turn stays).
+    fn turns_at_changed(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let mut at = [usize::MAX; 6];
+        match mv {
+            Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
+            Move::Chain { s, len, k, .. } => {
+                let e = s + len - 1;
+                at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
+            }
+        }
+        at.sort_unstable();
+        let n = self.n();
+        let mut count = 0;
+        let mut last = usize::MAX;
+        for &j in &at {
+            if j == last || j == 0 || j >= n - 1 {
+                continue;
+            }
+            last = j;
+            let (a, b, c) = (self.seq[j - 1], self.seq[j], self.seq[j + 1]);
+            let (dab, dbc) = (m.d(a, b), m.d(b, c));
+            let (h1, h2) = (heading(m, a, b, dab), heading(m, b, c, dbc));
+            if h1 == JUMP || h2 == JUMP || h1 != h2 {
+                count += 1;
+            }
+        }
+        count
+    }
+
     /// [`Tour::delta`] for a chain longer than [`LONG_CHAIN`] (kicks only): the removal
     /// and the insertion as three windows of four cells when they are apart, else the
     /// whole stretch between them.
@@ -844,9 +884,15 @@ impl Tour<'_> {
         // a move changes turns at six cells at most: skip it unless its links alone come
         // within that much of an improvement
         let slack = 6 * self.params.turn as i64;
+        let turn = self.params.turn as i64;
         let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
             let ld = t.link_delta(m, mv);
             if ld >= slack {
+                return None;
+            }
+            // turns can only change at the ends of the changed links: the move cannot
+            // improve by more than the turns there now
+            if turn > 0 && ld - turn * t.turns_at_changed(m, mv) >= 0 {
                 return None;
             }
             let d = if slack == 0 { ld } else { t.delta(m, mv) };
