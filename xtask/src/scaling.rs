@@ -415,6 +415,15 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
     }
     for planner in PLANNERS {
         let _ = writeln!(d, "## {}\n", heading(planner));
+        if planner == "best" {
+            let _ = writeln!(
+                d,
+                "Its default effort (`normal`) sets the budget by the map's size: the full \
+                 local search up to 20 000 reachable cells, a reduced one up to 200 000, none \
+                 beyond (then it is `--effort fast`), so its time drops from 500x500 to \
+                 1000x1000.\n"
+            );
+        }
         let _ = writeln!(
             d,
             "| map | size | covered cells | segments | length / LB | runs | time | per cell | growth | peak memory |"
@@ -431,7 +440,12 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                     let per_cell = time.as_secs_f64() / m.reachable.max(1) as f64;
                     let growth = match previous {
                         Some((t, _)) if random && t > Duration::ZERO => {
-                            format!("{:.1}x", time.as_secs_f64() / t.as_secs_f64())
+                            let g = time.as_secs_f64() / t.as_secs_f64();
+                            if g < 0.95 {
+                                format!("{g:.2}x")
+                            } else {
+                                format!("{g:.1}x")
+                            }
                         }
                         _ => "".to_string(),
                     };
