@@ -244,17 +244,9 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         };
         let kicks = kicks_for(b.count, per_cell);
         tsp::improve(m, &mut ids, false, &params, kicks);
-        finals.push((flip, ids.clone()));
-        let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
-        let w = expand(b, &seq, search);
-        walks.push(finish(
-            b,
-            w,
-            b.pos(if flip { t_start } else { start }),
-            opts,
-            search,
-            flip,
-        ));
+        let home = b.pos(if flip { t_start } else { start });
+        walks.push(walk_of(b, m, &ids, home, opts, search, flip));
+        finals.push((flip, ids));
     }
     // continuations: from the shortest order up to fewer turns and from the low-turn
     // order down to shorter walks, a little at a time, each step from the last, to fill
@@ -283,16 +275,8 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             };
             let kicks = kicks_for(b.count, per_cell);
             tsp::improve(m, &mut ids, false, &params, kicks);
-            let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
-            let w = expand(b, &seq, search);
-            walks.push(finish(
-                b,
-                w,
-                b.pos(if flip { t_start } else { start }),
-                opts,
-                search,
-                flip,
-            ));
+            let home = b.pos(if flip { t_start } else { start });
+            walks.push(walk_of(b, m, &ids, home, opts, search, flip));
         }
     }
     // the constructions themselves, unimproved, as low-turn fallbacks
@@ -325,6 +309,21 @@ const DEFAULT_TURN: u32 = 15;
 /// Rounds of iterated local search for a map of `count` reachable cells.
 fn kicks_for(count: usize, per_cell: f64) -> usize {
     ((count as f64 * per_cell) as usize).min(50_000)
+}
+
+/// The walk through an order of cell ids, as [`finish`] gives it.
+fn walk_of(
+    b: &Board,
+    m: &tsp::Metric<'_>,
+    ids: &[u32],
+    home: usize,
+    opts: &PlanOptions,
+    search: &mut Search,
+    flip: bool,
+) -> Vec<Cell> {
+    let seq: Vec<usize> = ids.iter().map(|&i| m.pos_of(i)).collect();
+    let w = expand(b, &seq, search);
+    finish(b, w, home, opts, search, flip)
 }
 
 /// A walk as cells (transposed back if `flip`), with the return home if asked.

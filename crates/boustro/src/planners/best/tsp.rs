@@ -309,20 +309,7 @@ pub(crate) fn improve(
             // a run kick: the run of unit steps after a transition, moved whole
             let i = 1 + (next() as usize) % (last.max(2) - 1);
             if let Some(mv) = t.run_kick(m, i) {
-                undo.clear();
-                let mut total = t.delta(m, mv);
-                let touched = t.apply(mv);
-                undo.push(t.inverse(mv));
-                for c in touched {
-                    t.enqueue(c);
-                }
-                total += t.descend(m, Some(&mut undo), 200);
-                if total > 0 {
-                    while let Some(u) = undo.pop() {
-                        t.apply(u);
-                    }
-                    t.clear_queue();
-                }
+                t.kick(m, mv, &mut undo);
             }
             continue;
         }
@@ -359,20 +346,7 @@ pub(crate) fn improve(
             k,
             rev: next() % 2 == 0,
         };
-        undo.clear();
-        let mut total = t.delta(m, mv);
-        let touched = t.apply(mv);
-        undo.push(t.inverse(mv));
-        for c in touched {
-            t.enqueue(c);
-        }
-        total += t.descend(m, Some(&mut undo), 200);
-        if total > 0 {
-            while let Some(u) = undo.pop() {
-                t.apply(u);
-            }
-            t.clear_queue();
-        }
+        t.kick(m, mv, &mut undo);
     }
 }
 
@@ -816,6 +790,25 @@ impl Tour<'_> {
     fn pos(&self, c: u32) -> Option<usize> {
         let j = self.at[c as usize];
         (j != NONE).then_some(j as usize)
+    }
+
+    /// One round of iterated local search: make `mv` (whatever it costs), descend, and
+    /// undo both unless the objective did not get worse. `undo` is scratch space.
+    fn kick(&mut self, m: &mut Metric<'_>, mv: Move, undo: &mut Vec<Move>) {
+        undo.clear();
+        let mut total = self.delta(m, mv);
+        let touched = self.apply(mv);
+        undo.push(self.inverse(mv));
+        for c in touched {
+            self.enqueue(c);
+        }
+        total += self.descend(m, Some(undo), 200);
+        if total > 0 {
+            while let Some(u) = undo.pop() {
+                self.apply(u);
+            }
+            self.clear_queue();
+        }
     }
 
     /// The best place (even if worse) for the run of unit steps that follows the first
