@@ -18,7 +18,7 @@
 //!   tie-break, half a step and about two steps), giving walks from shortest to fewest
 //!   turns;
 //! - fills in walks between those by continuation: from the shortest order up through
-//!   turn costs 8, 15, 30, 60, and from the low-turn order down through 10 and 6, each
+//!   turn costs 30 and 60, and from the low-turn order down through 10 and 6, each
 //!   step a short local search from the last;
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
@@ -298,10 +298,8 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last.
-const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
-    (0, &[(8, 0.05), (15, 0.1), (30, 0.1), (60, 0.1)]),
-    (1, &[(10, 0.1), (6, 0.1)]),
-];
+const CONTINUATION: &[(usize, &[(u32, f64)])] =
+    &[(0, &[(30, 0.1), (60, 0.1)]), (1, &[(10, 0.1), (6, 0.1)])];
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
