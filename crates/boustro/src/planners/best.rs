@@ -68,14 +68,9 @@ impl Planner for Best {
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
         check_start(grid, start)?;
+        // the paper's plan first: the floor, and its segments and unreachable cells are
+        // ours too
         let t0 = Instant::now();
-        let reach = reachable(grid, start);
-        let board = Board::new(grid, &reach, opts.connectivity);
-        let decompose_time = t0.elapsed();
-
-        let t1 = Instant::now();
-        let mut candidates = candidates(grid, &board, start, opts);
-        // the paper's plan, as a floor (its segments and unreachable lists are ours too)
         let Plan {
             path: paper_path,
             segments,
@@ -83,10 +78,20 @@ impl Planner for Best {
             unreachable_segments,
             ..
         } = super::Paper.plan(grid, start, opts)?;
+        let paper_time = t0.elapsed();
+        let mut reach: Vec<bool> = (0..grid.len()).map(|i| grid.is_free_index(i)).collect();
+        for &c in &unreachable {
+            reach[grid.index(c)] = false;
+        }
+        let board = Board::new(grid, &reach, opts.connectivity);
+        let decompose_time = t0.elapsed() - paper_time;
+
+        let t1 = Instant::now();
+        let mut candidates = candidates(grid, &board, start, opts);
         let (paper_len, paper_turns) = score(&paper_path.cells);
         candidates.push(paper_path.cells);
         let cells = choose(candidates, paper_len, paper_turns, opts.turn_weight);
-        let sequence_time = t1.elapsed();
+        let sequence_time = t1.elapsed() + paper_time;
 
         let t2 = Instant::now();
         let path = to_path(grid, &segments, start, &cells, opts);

@@ -3,7 +3,7 @@
 //! region, then straight ahead), and when none is left walk the shortest way to the
 //! nearest unvisited cell.
 
-use super::board::{Board, Search};
+use super::board::{Board, DIAGONAL, STRAIGHT, Search};
 
 /// Tunable knobs of the greedy walk.
 #[derive(Clone, Copy, Debug)]
@@ -79,17 +79,20 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
             heading = Some(d);
             continue;
         }
-        // nothing unvisited next to us: the nearest unvisited cell, or when it is far
-        // (the search settled NEAR cells), the unvisited cell nearest as the crow flies
-        // (found on the block index) by a shortest walk
-        let route = match search.nearest(board, cur, NEAR, |p| open[p]) {
-            Some(route) => route,
-            None => match left_over.nearest(board, cur, &open) {
-                Some(t) => match search.route(board, cur, t) {
-                    Some(route) => route,
+        // nothing unvisited next to us: the nearest unvisited cell (two steps away, or
+        // found by a search), or when it is far (the search settled NEAR cells), the
+        // unvisited cell nearest as the crow flies (on the block index) by a shortest walk
+        let route = match two_steps(board, cur, &open) {
+            Some(route) => route.to_vec(),
+            None => match search.nearest(board, cur, NEAR, |p| open[p]) {
+                Some(route) => route,
+                None => match left_over.nearest(board, cur, &open) {
+                    Some(t) => match search.route(board, cur, t) {
+                        Some(route) => route,
+                        None => break,
+                    },
                     None => break,
                 },
-                None => break,
             },
         };
         for w in route.windows(2) {
@@ -102,6 +105,34 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
         left -= 1;
     }
     path
+}
+
+/// The nearest open cell two legal steps from `cur` and the walk to it (ties to the
+/// lower position, then the lower middle cell), when no open cell is one step away. Any
+/// cell three or more steps away is farther (three steps cost at least 87 units, two at
+/// most 82), so this is the nearest open cell whenever it finds one.
+fn two_steps(board: &Board, cur: usize, open: &[bool]) -> Option<[usize; 3]> {
+    let cost = |d: usize| if d < 4 { STRAIGHT } else { DIAGONAL };
+    let mut best: Option<(u32, usize, usize)> = None;
+    let mut first = board.moves[cur];
+    while first != 0 {
+        let d1 = first.trailing_zeros() as usize;
+        first &= first - 1;
+        let mid = board.step(cur, d1);
+        let mut second = board.moves[mid];
+        while second != 0 {
+            let d2 = second.trailing_zeros() as usize;
+            second &= second - 1;
+            let q = board.step(mid, d2);
+            if open[q] {
+                let c = cost(d1) + cost(d2);
+                if best.is_none_or(|b| (c, q, mid) < b) {
+                    best = Some((c, q, mid));
+                }
+            }
+        }
+    }
+    best.map(|(_, q, mid)| [cur, mid, q])
 }
 
 /// Settled cells after which the search for the nearest unvisited cell gives up in
@@ -209,4 +240,69 @@ fn splits(board: &Board, open_cells: &[bool], q: usize, from: usize) -> bool {
         }
     }
     runs >= 2
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use boustro_grid::components::reachable;
+    use boustro_grid::{Cell, Connectivity, Grid};
+
+    /// The two-step shortcut finds a cell exactly as near as the full search does.
+    #[test]
+    fn two_steps_is_the_nearest_open_cell() {
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        let mut rnd = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut checked = 0;
+        for _ in 0..200 {
+            let mut g = Grid::new(9, 9);
+            for r in 0..9 {
+                for c in 0..9 {
+                    g.set_free(Cell::new(r, c), rnd() % 4 != 0);
+                }
+            }
+            let Some(start) = g.free_cells().next() else {
+                continue;
+            };
+            let reach = reachable(&g, start);
+            for conn in [Connectivity::Eight, Connectivity::Four] {
+                let b = Board::new(&g, &reach, conn);
+                let mut search = Search::new(b.free.len());
+                // open: a random half of the cells, none next to the walker
+                let cur = b.pos(start);
+                let mut open: Vec<bool> = b.free.iter().map(|&f| f && rnd() % 2 == 0).collect();
+                open[cur] = false;
+                for d in 0..b.ndirs {
+                    open[b.step(cur, d)] = false;
+                }
+                let cost = |w: &[usize]| -> u32 {
+                    w.windows(2)
+                        .map(|s| {
+                            if b.dir_between(s[0], s[1]).unwrap() < 4 {
+                                STRAIGHT
+                            } else {
+                                DIAGONAL
+                            }
+                        })
+                        .sum()
+                };
+                let exact = search.nearest(&b, cur, usize::MAX, |p| open[p]);
+                match two_steps(&b, cur, &open) {
+                    Some(w) => {
+                        assert!(open[w[2]] && b.can(w[0], b.dir_between(w[0], w[1]).unwrap()));
+                        assert_eq!(Some(cost(&w)), exact.as_deref().map(cost));
+                        checked += 1;
+                    }
+                    // nothing two steps away: the nearest is farther or there is none
+                    None => assert!(exact.is_none_or(|e| cost(&e) > 2 * DIAGONAL)),
+                }
+            }
+        }
+        assert!(checked > 50, "{checked}");
+    }
 }
