@@ -146,6 +146,8 @@ pub struct StageTimings {
 pub struct Plan {
     /// The planner that made it.
     pub planner: String,
+    /// The options it was made with.
+    pub options: PlanOptions,
     /// The walk and its legs.
     pub path: CoveragePath,
     /// The row segments of the map (all of them, reachable or not).

@@ -408,3 +408,32 @@ fn effort_chooses_the_budget_of_best() {
         "expected fast, normal or thorough",
     );
 }
+
+#[test]
+fn json_records_the_options_the_plan_was_made_with() {
+    let dir = tempdir("json-options");
+    let json = dir.join("h1.json");
+    let o = boustro(&[
+        "plan",
+        "maps/h1.map",
+        "--planner",
+        "best",
+        "--effort",
+        "fast",
+        "--turn-weight",
+        "0.5",
+        "--connectivity",
+        "4",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let opts = &doc["options"];
+    assert_eq!(opts["effort"], "fast");
+    assert_eq!(opts["turn_weight"], 0.5);
+    assert_eq!(opts["connectivity"], "Four");
+    assert_eq!(opts["heuristic"], "euclidean");
+    assert_eq!(doc["connectivity"], 4);
+}

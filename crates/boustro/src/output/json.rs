@@ -1,7 +1,7 @@
 //! The JSON plan document (schema in `docs/json-schema.md`).
 
 use crate::output::waypoints::{Waypoint, WaypointMode, waypoints};
-use crate::plan::{Plan, TransitionRecord};
+use crate::plan::{Plan, PlanOptions, TransitionRecord};
 use boustro_decompose::Segment;
 use boustro_grid::{Cell, Grid};
 use boustro_io::MapMeta;
@@ -41,6 +41,10 @@ pub struct PlanDocument {
     pub planner: String,
     /// `4` or `8`.
     pub connectivity: u32,
+    /// The options the plan was made with (connectivity, return home, heuristic, turn
+    /// weight, effort), so that it can be made again.
+    #[serde(default)]
+    pub options: PlanOptions,
     /// The walk: `[row, col]` cells, each consecutive pair one step.
     pub path: Vec<Cell>,
     /// Walked length in cell units.
@@ -81,6 +85,7 @@ impl PlanDocument {
             start: plan.path.start,
             planner: plan.planner.clone(),
             connectivity: plan.path.connectivity.degree(),
+            options: plan.options.clone(),
             path: plan.path.cells.clone(),
             length: plan.length(),
             segments: plan.segments.as_slice().to_vec(),
@@ -127,6 +132,7 @@ impl PlanDocument {
 /// assert_eq!(json["length"], 5.0);
 /// assert_eq!(json["path"][0], serde_json::json!([1, 0]));
 /// assert_eq!(json["metrics"]["turns"], 2);
+/// assert_eq!(json["options"]["effort"], "normal");
 /// ```
 pub fn plan_json(grid: &Grid, plan: &Plan) -> String {
     // Serialising plain structs of numbers and strings cannot fail.

@@ -99,6 +99,7 @@ impl Planner for Best {
         let transitions = t2.elapsed();
 
         Ok(Plan {
+            options: opts.clone(),
             planner: self.name().to_string(),
             path,
             segments,

@@ -123,6 +123,7 @@ impl Prepared {
             .map(|s| s.id)
             .collect();
         Ok(Plan {
+            options: opts.clone(),
             planner: name.to_string(),
             path,
             segments: self.segments,
