@@ -47,29 +47,29 @@ pub fn revisit_lower_bound(grid: &Grid, start: Cell, conn: Connectivity) -> usiz
     let mut depth = vec![0u32; n];
     let mut time = 0u32;
     let root = grid.index(start);
-    // (cell, its neighbours, next neighbour to look at)
-    let mut stack: Vec<(usize, Vec<usize>, usize)> = Vec::new();
-    let neighbours = |i: usize| -> Vec<usize> {
+    // (cell, how many of its neighbours were looked at); the neighbours are recomputed
+    // (at most eight) rather than stored, so the stack stays two words a cell
+    let mut stack: Vec<(usize, u8)> = Vec::new();
+    let neighbour = |i: usize, k: u8| -> Option<usize> {
         grid.neighbours(grid.cell(i), conn)
+            .nth(k as usize)
             .map(|(c, _)| grid.index(c))
-            .collect()
     };
     disc[root] = time;
     low[root] = time;
     time += 1;
-    stack.push((root, neighbours(root), 0));
+    stack.push((root, 0));
     let mut parent = vec![usize::MAX; n];
     while let Some(top) = stack.last_mut() {
         let v = top.0;
-        if top.2 < top.1.len() {
-            let w = top.1[top.2];
-            top.2 += 1;
+        if let Some(w) = neighbour(v, top.1) {
+            top.1 += 1;
             if disc[w] == UNSEEN {
                 disc[w] = time;
                 low[w] = time;
                 time += 1;
                 parent[w] = v;
-                stack.push((w, neighbours(w), 0));
+                stack.push((w, 0));
             } else if w != parent[v] {
                 low[v] = low[v].min(disc[w]);
             }
