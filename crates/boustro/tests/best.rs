@@ -1,5 +1,6 @@
-//! The `best` planner: complete and legal on every map family, within its length targets,
-//! never longer than `paper`, fewer turns than `paper`, deterministic.
+//! The `best` planner: complete and legal on every map family, never longer than `paper`,
+//! exact on trees, deterministic; its length targets and fewer turns than `paper` where
+//! they are met (mazes, trees, one boxes map); the `table` prints the rest.
 //!
 //! `cargo test -p boustro --release --test best -- --ignored --nocapture table` prints the
 //! comparison table (`BEST_ONLY=NAME` for some maps, `BEST_EFFORT=fast|normal|thorough`,

@@ -7,12 +7,14 @@
 //! - on maps whose legal-step graph is a tree (1-wide corridors) returns the exact
 //!   depth-first walk that enters the deepest branch last ([`tree`]), which is optimal;
 //! - otherwise builds several walks: greedy cover walks ([`greedy`]: the unvisited
-//!   neighbour with the fewest unvisited onward neighbours, avoiding local cuts of the
-//!   unvisited region; when stuck, the geodesically nearest unvisited cell) and
+//!   neighbour that does not cut the unvisited region locally, then with the fewest
+//!   unvisited onward neighbours; when stuck, the geodesically nearest unvisited cell,
+//!   or beyond 1024 settled cells the nearest as the crow flies) and
 //!   whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
 //!   transposed map, along columns;
-//! - improves their first-visit orders by 2-opt and Or-opt with neighbour lists and exact
-//!   distances, then by iterated local search from a fixed seed ([`tsp`]: chain kicks
+//! - improves their first-visit orders (every construction for the length variant, the
+//!   best one by the variant's objective for the others) by 2-opt and Or-opt with
+//!   neighbour lists and exact distances, then by iterated local search from a fixed seed ([`tsp`]: chain kicks
 //!   near wasteful links, and run kicks that move a whole run of unit steps to a
 //!   neighbour of its ends), under `length + c * turns` for three turn costs `c` (a
 //!   tie-break, half a step and about two steps), giving walks from shortest to fewest
@@ -33,7 +35,8 @@
 //! paper's if it is at most 5 % longer than the shortest eligible walk, else the
 //! shortest eligible walk; with `turn_weight` W > 0, the
 //! eligible walk with the least `length + W * turns`. The candidates do not depend on W,
-//! so a larger W never returns more turns.
+//! so among weights above 0 a larger W never returns more turns (W = 0 is the rule
+//! above, not `length + 0 * turns`, and may return fewer turns than a small W > 0).
 //!
 //! Everything is deterministic: fixed tie-breaking, a fixed seed, hashing only for
 //! look-ups (never iterated).
@@ -63,7 +66,7 @@ impl Planner for Best {
     }
 
     fn description(&self) -> &'static str {
-        "best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, Or-opt), never longer than paper; honours turn_weight"
+        "best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, 2-opt, Or-opt, iterated local search), never longer than paper; honours turn_weight and effort"
     }
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
@@ -138,10 +141,11 @@ impl Best {
 /// Every candidate walk (as cells, with the return home if asked).
 ///
 /// Constructions (greedy cover walks, row sweeps, and column sweeps on the transposed
-/// map) are each improved by a local descent on their first-visit order; the best of
-/// them under `length + turn * turns` then gets iterated local search. This runs once
-/// per turn cost (about 0, 0.5 and 2 length units per turn); [`choose`] decides between
-/// the results with the user's `turn_weight`.
+/// map) are improved by a local descent on their first-visit order (all of them for the
+/// length variant on the full budget); the best of them under `length + turn * turns`
+/// then gets iterated local search. This runs once per turn cost (about 0, 0.5 and 2
+/// length units per turn), then the continuations fill in between; [`choose`] decides
+/// between the results with the user's `turn_weight`.
 fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Vec<Vec<Cell>> {
     let s = board.pos(start);
     let mut search = Search::new(board.free.len());

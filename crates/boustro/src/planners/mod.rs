@@ -7,7 +7,7 @@
 //! | `zigzag` | Table 4 baseline: segments in row order, always left to right, straight transitions |
 //! | `tsp` | Table 4 baseline: row order improved by 2-opt on Euclidean costs, straight transitions |
 //! | `astar-assisted` | Table 4 baseline: row order, alternating direction, A* transitions |
-//! | `best` | best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, Or-opt), never longer than paper; honours `turn_weight` |
+//! | `best` | best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, 2-opt, Or-opt, iterated local search), never longer than paper; honours `turn_weight` and `effort` |
 
 mod baselines;
 mod best;

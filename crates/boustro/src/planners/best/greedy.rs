@@ -1,7 +1,8 @@
 //! The greedy cover walk: step to an unvisited neighbour chosen by a Warnsdorff-like
-//! rule (fewest unvisited onward neighbours first, then not splitting the unvisited
-//! region, then straight ahead), and when none is left walk the shortest way to the
-//! nearest unvisited cell.
+//! rule (not splitting the unvisited region around it first, if asked, then the fewest
+//! unvisited onward neighbours, then straight ahead, or with `straight_first` straight
+//! ahead before the onward count), and when none is left walk the shortest way to the
+//! nearest unvisited cell (beyond 1024 settled cells: the nearest as the crow flies).
 
 use super::board::{Board, DIAGONAL, STRAIGHT, Search};
 
