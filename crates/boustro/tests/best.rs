@@ -330,7 +330,11 @@ fn turn_weight_trades_length_for_turns() {
 #[ignore = "prints the comparison table; run with --release --ignored --nocapture"]
 fn table() {
     let mut cases = real_maps();
-    cases.extend(generated(&[1, 2, 3]));
+    // BEST_SEEDS=4,5,6 for maps that took no part in tuning
+    let seeds: Vec<u64> = std::env::var("BEST_SEEDS").map_or(vec![1, 2, 3], |v| {
+        v.split(',').map(|x| x.parse().unwrap()).collect()
+    });
+    cases.extend(generated(&seeds));
     let effort = std::env::var("BEST_EFFORT").map_or(Effort::Normal, |e| e.parse().unwrap());
     let opts = PlanOptions {
         effort,

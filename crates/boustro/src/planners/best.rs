@@ -20,8 +20,9 @@
 //!   tie-break, half a step and about two steps), giving walks from shortest to fewest
 //!   turns;
 //! - fills in walks between those by continuation: from the shortest order up through
-//!   turn costs 30 and 60, and from the low-turn order down through 10 and 6, each
-//!   step a short local search from the last;
+//!   turn costs 30 and 60, from the low-turn order down through 12, 9 and 6, and from
+//!   the lowest-turn order down through 30 and 20, each step a short local search from
+//!   the last;
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
 //! Budget ([`Effort`], never the clock): `Fast` keeps the greedy walks as they come
@@ -308,8 +309,11 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last.
-const CONTINUATION: &[(usize, &[(u32, f64)])] =
-    &[(0, &[(30, 0.1), (60, 0.1)]), (1, &[(10, 0.1), (6, 0.1)])];
+const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
+    (0, &[(30, 0.1), (60, 0.1)]),
+    (1, &[(12, 0.1), (9, 0.1), (6, 0.1)]),
+    (2, &[(30, 0.1), (20, 0.1)]),
+];
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
