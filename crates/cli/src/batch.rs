@@ -114,14 +114,7 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
 
 /// `boustro batch`.
 pub fn cmd_batch(args: BatchArgs) -> Result<()> {
-    if boustro::planner(&args.planner).is_none() {
-        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
-        bail!(
-            "unknown planner {:?} (expected one of: {})",
-            args.planner,
-            known.join(", ")
-        );
-    }
+    crate::check_planner(&args.planner)?;
     if !args.robot.outputs().is_empty() {
         bail!(
             "batch writes one JSON plan per map (--out DIR); the per-map outputs (--png, --csv, --ros-path, --geojson, --export-grid) are options of `boustro plan`"

@@ -175,6 +175,18 @@ struct RouteArgs {
     max_cells: u64,
 }
 
+/// An error naming the known planners unless `name` is one.
+fn check_planner(name: &str) -> Result<()> {
+    if boustro::planner(name).is_none() {
+        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
+        bail!(
+            "unknown planner {name:?} (expected one of: {})",
+            known.join(", ")
+        );
+    }
+    Ok(())
+}
+
 fn parse_effort(text: &str) -> Result<Effort, String> {
     text.parse()
 }
@@ -274,14 +286,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             "output files (--json, --svg, --png, --csv, ...) take one map; give a single map or use them per map"
         );
     }
-    if boustro::planner(&args.planner).is_none() {
-        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
-        bail!(
-            "unknown planner {:?} (expected one of: {})",
-            args.planner,
-            known.join(", ")
-        );
-    }
+    check_planner(&args.planner)?;
     // check output directories before planning, so a long plan does not fail at the end
     for out in [&args.json, &args.svg]
         .into_iter()
