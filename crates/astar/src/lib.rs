@@ -170,16 +170,7 @@ pub fn check_free(grid: &Grid, cell: Cell) -> Result<(), RouteError> {
 
 /// The eight moves in the order of [`Connectivity::offsets`]: bit `k` of a cell's move
 /// mask allows move `k`. Bits 0-3 are the orthogonal moves, 4-7 the diagonals.
-const MOVES: [(i32, i32); 8] = [
-    (-1, 0),
-    (0, 1),
-    (1, 0),
-    (0, -1),
-    (-1, 1),
-    (1, 1),
-    (1, -1),
-    (-1, -1),
-];
+const MOVES: [(i32, i32); 8] = Connectivity::EIGHT_OFFSETS;
 
 /// For each diagonal move (bits 4-7), the two orthogonal moves it needs (no corner
 /// cutting): north-east needs north and east, and so on.

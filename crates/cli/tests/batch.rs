@@ -1,27 +1,10 @@
 //! `boustro batch` end to end: one JSON per map, the table in input order, the same
 //! plans whatever the number of jobs, and clear refusals.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::{boustro, repo, tempdir};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn boustro(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boustro"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run boustro")
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("boustro-batch-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use std::process::Output;
 
 /// The table's rows (map, then every column but the time).
 fn rows(o: &Output) -> Vec<Vec<String>> {

@@ -1,39 +1,15 @@
 //! The `boustro` binary end to end: outputs, JSON schema, and errors (exit code 2, one
 //! clear line on stderr, no panic).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{boustro, stderr, stdout, tempdir};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn boustro(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boustro"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run boustro")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::path::Path;
+use std::process::Output;
 
 /// A JSON file the binary wrote.
 fn read_json(path: &std::path::Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("boustro-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn assert_error(o: &Output, needle: &str) {

@@ -3,12 +3,11 @@
 //! Tests on the shared maps (`BOUSTRO_SHARED_MAPS`, default `../shared/maps` beside the
 //! workspace) print "SKIPPED: ..." and pass when those maps are absent.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{boustro, repo, stderr, stdout, tempdir};
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn shared(rel: &str) -> Option<PathBuf> {
     let base = boustro::grid::io::shared_maps_dir(&repo());
@@ -22,29 +21,6 @@ fn shared(rel: &str) -> Option<PathBuf> {
         );
         None
     }
-}
-
-fn boustro(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boustro"))
-        .args(args)
-        .current_dir(repo())
-        .output()
-        .expect("run boustro")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("boustro-robot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn s(p: &Path) -> &str {

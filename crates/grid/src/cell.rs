@@ -97,22 +97,25 @@ pub enum Connectivity {
 }
 
 impl Connectivity {
+    /// The eight neighbour offsets `(d_row, d_col)`: N, E, S, W, then NE, SE, SW, NW (the
+    /// order of [`Connectivity::offsets`]).
+    pub const EIGHT_OFFSETS: [(i32, i32); 8] = [
+        (-1, 0),
+        (0, 1),
+        (1, 0),
+        (0, -1),
+        (-1, 1),
+        (1, 1),
+        (1, -1),
+        (-1, -1),
+    ];
+
     /// The neighbour offsets `(d_row, d_col)` in a fixed order: the four orthogonal ones
     /// (N, E, S, W) first, then for eight-connectivity NE, SE, SW, NW.
     pub fn offsets(self) -> &'static [(i32, i32)] {
-        const EIGHT: [(i32, i32); 8] = [
-            (-1, 0),
-            (0, 1),
-            (1, 0),
-            (0, -1),
-            (-1, 1),
-            (1, 1),
-            (1, -1),
-            (-1, -1),
-        ];
         match self {
-            Connectivity::Four => &EIGHT[..4],
-            Connectivity::Eight => &EIGHT,
+            Connectivity::Four => &Self::EIGHT_OFFSETS[..4],
+            Connectivity::Eight => &Self::EIGHT_OFFSETS,
         }
     }
 
