@@ -347,6 +347,7 @@ fn table() {
     let mut missed = Vec::new();
     let only = std::env::var("BEST_ONLY").unwrap_or_default();
     let debug = std::env::var_os("BEST_DEBUG").is_some();
+    let hk = std::env::var_os("BEST_HK").is_some();
     for c in cases.iter().filter(|c| c.name.contains(only.as_str())) {
         if debug {
             // every candidate the choice is made from (the paper's last)
@@ -376,6 +377,24 @@ fn table() {
         };
         let forced = boustro::metrics::revisit_lower_bound(&c.grid, c.start, opts.connectivity);
         let tight = rb.lower_bound + forced as f64;
+        if hk {
+            // the Held-Karp bound (slow: a dense distance table)
+            let t = Instant::now();
+            let b = boustro::metrics::held_karp_bound(
+                &c.grid,
+                c.start,
+                opts.connectivity,
+                rb.total_path,
+                std::env::var("BEST_HK").unwrap().parse().unwrap_or(3000),
+            );
+            eprintln!(
+                "  {} HK/LB {} best/HK {} ({:.1} s)",
+                c.name,
+                b.map_or("-".into(), |b| format!("{:.4}", b / rb.lower_bound)),
+                b.map_or("-".into(), |b| format!("{:.4}", rb.total_path / b)),
+                t.elapsed().as_secs_f64()
+            );
+        }
         println!(
             "| {} | {} | {:.4} | {} | {:.3} | {:.1} | {:.4} | {} | {:.3} | {} | {:.4} | {:.4} |",
             c.name,
