@@ -418,9 +418,10 @@ fn table() {
 #[ignore = "debug view: BEST_MAP=rooms|random20|... prints visit counts"]
 fn view() {
     let which = std::env::var("BEST_MAP").unwrap_or_else(|_| "rooms".into());
+    let seed: u64 = std::env::var("BEST_SEED").map_or(1, |s| s.parse().unwrap());
     let g = match which.as_str() {
         "rooms" => generate::rooms(25, 25, 5, 1),
-        "rooms49" => generate::rooms(49, 49, 5, 1),
+        "rooms49" => generate::rooms(49, 49, 5, seed),
         "random20" => generate::random(30, 30, 0.2, 1),
         "random30" => generate::random(30, 30, 0.3, 1),
         "h3" => read_map(&repo().join("maps/h3.map"), ReadOptions::default()).unwrap(),

@@ -211,9 +211,19 @@ mod tests {
 
     #[test]
     fn round_down_never_rounds_up() {
-        for x in [0.0, 1.0, std::f64::consts::SQRT_2, 1234.5678, 1e-7, 7.0 / 3.0] {
+        for x in [
+            0.0,
+            1.0,
+            std::f64::consts::SQRT_2,
+            1234.5678,
+            1e-7,
+            7.0 / 3.0,
+        ] {
             let f = round_down(x);
-            assert!(f as f64 <= x && (x - f as f64) < 1e-3 * x.max(1e-6), "{x} {f}");
+            assert!(
+                f as f64 <= x && (x - f as f64) < 1e-3 * x.max(1e-6),
+                "{x} {f}"
+            );
         }
     }
 
@@ -240,7 +250,15 @@ mod tests {
         let s = cells.binary_search(&grid.index(start)).unwrap();
         let mut rest: Vec<usize> = (0..n).filter(|&v| v != s).collect();
         let mut best = f64::INFINITY;
-        fn go(at: usize, rest: &mut Vec<usize>, k: usize, len: f64, n: usize, d: &[f32], best: &mut f64) {
+        fn go(
+            at: usize,
+            rest: &mut Vec<usize>,
+            k: usize,
+            len: f64,
+            n: usize,
+            d: &[f32],
+            best: &mut f64,
+        ) {
             if len >= *best {
                 return;
             }
@@ -276,7 +294,9 @@ mod tests {
                     g.set_free(Cell::new(r, c), rnd() % 4 != 0);
                 }
             }
-            let Some(start) = g.free_cells().next() else { continue };
+            let Some(start) = g.free_cells().next() else {
+                continue;
+            };
             for conn in [Connectivity::Eight, Connectivity::Four] {
                 let reach = reachable(&g, start).iter().filter(|&&r| r).count();
                 let opt = optimum(&g, start, conn);
@@ -293,7 +313,13 @@ mod tests {
     #[test]
     fn refuses_what_it_cannot_take() {
         let g = Grid::from_ascii("..#\n...").unwrap();
-        assert_eq!(held_karp_bound(&g, Cell::new(0, 2), Connectivity::Eight, 5.0, 10), None);
-        assert_eq!(held_karp_bound(&g, Cell::new(1, 0), Connectivity::Eight, 5.0, 10).map(|_| ()), Some(()));
+        assert_eq!(
+            held_karp_bound(&g, Cell::new(0, 2), Connectivity::Eight, 5.0, 10),
+            None
+        );
+        assert_eq!(
+            held_karp_bound(&g, Cell::new(1, 0), Connectivity::Eight, 5.0, 10).map(|_| ()),
+            Some(())
+        );
     }
 }

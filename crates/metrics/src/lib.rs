@@ -43,9 +43,9 @@ mod bound;
 mod held_karp;
 
 pub use bound::revisit_lower_bound;
-pub use held_karp::{HELD_KARP_MAX_CELLS, held_karp_bound};
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
+pub use held_karp::{HELD_KARP_MAX_CELLS, held_karp_bound};
 use serde::{Deserialize, Serialize};
 
 /// One illegal step of a walk.

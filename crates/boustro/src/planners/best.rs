@@ -318,10 +318,15 @@ const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
 
-/// Rounds of iterated local search for a map of `count` reachable cells.
+/// Rounds of iterated local search for a map of `count` reachable cells: `per_cell`
+/// for each cell, counting small maps as [`SMALL`] cells (a kick on a small map is
+/// cheap, and its few candidates decide more there), at most 50 000.
 fn kicks_for(count: usize, per_cell: f64) -> usize {
-    ((count as f64 * per_cell) as usize).min(50_000)
+    ((count.max(SMALL) as f64 * per_cell) as usize).min(50_000)
 }
+
+/// Maps of fewer reachable cells get the kicks of a map of this many (see [`kicks_for`]).
+const SMALL: usize = 2000;
 
 /// The walk through an order of cell ids, as [`finish`] gives it.
 fn walk_of(

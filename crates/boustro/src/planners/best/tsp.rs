@@ -306,9 +306,11 @@ pub(crate) fn improve(
     let mut undo: Vec<Move> = Vec::new();
     for _ in 0..kicks {
         if next() % 3 == 0 {
-            // a run kick: the run of unit steps after a transition, moved whole
+            // a run kick: the run of unit steps after a transition (with the one or two
+            // runs after it, at random), moved whole
             let i = 1 + (next() as usize) % (last.max(2) - 1);
-            if let Some(mv) = t.run_kick(m, i) {
+            let runs = 1 + (next() as usize) % BLOCK_RUNS;
+            if let Some(mv) = t.run_kick(m, i, runs) {
                 t.kick(m, mv, &mut undo);
             }
             continue;
@@ -812,9 +814,10 @@ impl Tour<'_> {
     }
 
     /// The best place (even if worse) for the run of unit steps that follows the first
-    /// transition (a link longer than a diagonal step) at or after position `i`: next to
-    /// a neighbour of either end of the run, either way round. `None` if there is none.
-    fn run_kick(&self, m: &mut Metric<'_>, i: usize) -> Option<Move> {
+    /// transition (a link longer than a diagonal step) at or after position `i`, taken
+    /// with the `runs - 1` runs after it (at most `MAX_RUN * runs` cells): next to a
+    /// neighbour of either end of the block, either way round. `None` if there is none.
+    fn run_kick(&self, m: &mut Metric<'_>, i: usize, runs: usize) -> Option<Move> {
         let last = self.last;
         let mut i = i;
         let mut tries = 0;
@@ -830,7 +833,18 @@ impl Tour<'_> {
             return None;
         }
         let mut e = s;
-        while e < last && e + 1 - s < MAX_RUN && m.d(self.seq[e], self.seq[e + 1]) <= DIAGONAL {
+        let mut more = runs;
+        loop {
+            while e < last
+                && e + 1 - s < MAX_RUN * runs
+                && m.d(self.seq[e], self.seq[e + 1]) <= DIAGONAL
+            {
+                e += 1;
+            }
+            if more <= 1 || e >= last || e + 1 - s >= MAX_RUN * runs {
+                break;
+            }
+            more -= 1;
             e += 1;
         }
         let len = e + 1 - s;
@@ -1019,8 +1033,11 @@ fn apply_chain(seq: &mut [u32], s: usize, len: usize, k: usize, rev: bool) -> (u
     }
 }
 
-/// Longest run a run kick moves.
+/// Longest run a run kick moves (per run it takes).
 const MAX_RUN: usize = 48;
+
+/// Most runs a run kick moves together (one to this many, at random).
+const BLOCK_RUNS: usize = 3;
 
 /// Chains longer than this (moved by run kicks only) get [`Tour::delta_long`].
 const LONG_CHAIN: usize = 10;
