@@ -13,7 +13,9 @@
 use boustro::astar::bfs_steps;
 use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
-use boustro::metrics::{Report, Validation, revisit_lower_bound, validate};
+use boustro::metrics::{
+    HELD_KARP_MAX_CELLS, Report, Validation, held_karp_bound, revisit_lower_bound, validate,
+};
 use boustro::{
     Cell, Connectivity, CoveragePath, Effort, Grid, PlanOptions, default_start, planner,
 };
@@ -832,6 +834,129 @@ fn document(cases: &[Case], results: &[Vec<Outcome>], skipped: &[String]) -> Str
     s
 }
 
+/// Rounds of subgradient ascent for the Held-Karp bound.
+const HK_ROUNDS: usize = 3000;
+
+/// The length target the issue sets for a map (length / LB at most this), if any.
+fn target(case: &Case) -> Option<f64> {
+    match case.family {
+        "den312d" | "indoor robot maps (ROS/PNG at robot-sized cells)" | "rooms with doors" => {
+            Some(1.04)
+        }
+        "shared 32x32 maps" if case.name == "room-32-32-4" => Some(1.04),
+        "shared 32x32 maps" if case.name == "random-32-32-10" => Some(1.06),
+        "random 10 %" => Some(1.06),
+        "random 20 %" => Some(1.12),
+        "random 30 %" => Some(1.25),
+        "boxes" => Some(1.03),
+        "mazes, 3-wide corridors" => Some(1.05),
+        _ => None,
+    }
+}
+
+/// `best`'s outcome on map `i`.
+fn best_report<'a>(results: &'a [Vec<Outcome>], i: usize) -> Option<&'a Report> {
+    let k = WHO.iter().position(|&x| x == Who::Ours("best"))?;
+    match &results[i][k] {
+        Outcome::Ran { report, .. } => Some(report),
+        _ => None,
+    }
+}
+
+/// The Held-Karp bound of every map but the trees (exact there already) with at most
+/// [`HELD_KARP_MAX_CELLS`] reachable cells, `best`'s length setting the step size; on
+/// two threads, after the timed runs.
+fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Option<f64>> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let out: Vec<std::sync::Mutex<Option<f64>>> =
+        cases.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..2 {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(c) = cases.get(i) else { break };
+                    if c.family.starts_with("tree") {
+                        continue;
+                    }
+                    let Some(r) = best_report(results, i) else {
+                        continue;
+                    };
+                    let b = held_karp_bound(
+                        &c.grid,
+                        c.start,
+                        Connectivity::Eight,
+                        r.total_path,
+                        HK_ROUNDS,
+                    );
+                    *out[i].lock().expect("no panic holds it") = b;
+                }
+            });
+        }
+    });
+    out.into_iter()
+        .map(|m| m.into_inner().expect("no panic holds it"))
+        .collect()
+}
+
+/// How far `best` (and `paper`) are from the optimum, by the Held-Karp lower bound, and
+/// which length targets no walk can meet.
+fn optimum_section(
+    w: &mut String,
+    cases: &[Case],
+    results: &[Vec<Outcome>],
+    bounds: &[Option<f64>],
+) {
+    let _ = writeln!(
+        w,
+        "## How far from the optimum
+"
+    );
+    let _ = writeln!(
+        w,
+        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK. So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below HK / LB cannot be met by any planner. Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
+    );
+    let _ = writeln!(
+        w,
+        "| map | cells | LB' / LB | HK / LB | best / LB | best / HK | paper / HK | target | |\n|---|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
+    let paper = WHO.iter().position(|&x| x == Who::Ours("paper"));
+    for (i, c) in cases.iter().enumerate() {
+        let (Some(hk), Some(b)) = (bounds[i], best_report(results, i)) else {
+            continue;
+        };
+        let lb = b.lower_bound;
+        if lb <= 0.0 {
+            continue;
+        }
+        let lb2 = lb + revisit_lower_bound(&c.grid, c.start, Connectivity::Eight) as f64;
+        let paper_len = paper.and_then(|k| match &results[i][k] {
+            Outcome::Ran { report, .. } => Some(report.total_path),
+            _ => None,
+        });
+        let verdict = match target(c) {
+            Some(t) if hk / lb > t + 1e-9 => format!("{t}: impossible (HK / LB > {t})"),
+            Some(t) if b.length_over_lower_bound <= t + 1e-9 => format!("{t}: met"),
+            Some(t) => format!("{t}: missed"),
+            None => "-".to_string(),
+        };
+        let (t, v) = verdict.split_once(": ").unwrap_or(("-", ""));
+        let _ = writeln!(
+            w,
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {t} | {v} |",
+            c.name,
+            b.reachable_cells,
+            lb2 / lb,
+            hk / lb,
+            b.length_over_lower_bound,
+            b.total_path / hk,
+            paper_len.map_or("-".to_string(), |p| format!("{:.3}", p / hk)),
+        );
+    }
+    let _ = writeln!(w);
+}
+
 /// Turn weights of the curve.
 const WEIGHTS: [f64; 6] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0];
 
@@ -950,10 +1075,14 @@ fn main() -> ExitCode {
         );
     }
     let curve = turn_curve(&cases);
+    let t_hk = Instant::now();
+    let bounds = held_karp_bounds(&cases, &results);
+    eprintln!("Held-Karp bounds in {:.1} s", t_hk.elapsed().as_secs_f64());
     let mut doc = document(&cases, &results, &skipped);
-    // the curve after the summary
+    // the distance to the optimum and the curve after the summary
     if let Some(at) = doc.find("## The peers and how they were run") {
         let mut section = String::new();
+        optimum_section(&mut section, &cases, &results, &bounds);
         curve_section(&mut section, &curve);
         doc.insert_str(at, &section);
     }

@@ -76,46 +76,49 @@ pub fn held_karp_bound(
     let mut lambda = 2.0f64;
     let mut since_better = 0usize;
     let patience = (n / 8).clamp(20, 100);
-    // Prim's scratch
+    // Prim's scratch: the cells not yet in the tree, packed, with their keys
+    let mut rest: Vec<u32> = Vec::with_capacity(n);
     let mut key = vec![0.0f64; n];
-    let mut parent = vec![0usize; n];
-    let mut in_tree = vec![false; n];
+    let mut parent = vec![0u32; n];
     let mut degree = vec![0i64; n];
     for _ in 0..rounds.max(1) {
         // minimum spanning tree of the cells under d + pi_u + pi_v
-        key.fill(f64::INFINITY);
-        in_tree.fill(false);
         degree.fill(0);
-        key[0] = 0.0;
-        parent[0] = usize::MAX;
+        rest.clear();
+        rest.extend(1..n as u32);
         let mut tree = 0.0;
-        for _ in 0..n {
-            let mut u = usize::MAX;
+        let mut u = 0usize;
+        for v in 1..n {
+            key[v] = dist[v] as f64 + pi[0] + pi[v];
+            parent[v] = 0;
+        }
+        while !rest.is_empty() {
+            // the nearest cell not in the tree joins it
+            let mut at = 0;
             let mut ku = f64::INFINITY;
-            for v in 0..n {
-                if !in_tree[v] && key[v] < ku {
-                    ku = key[v];
-                    u = v;
+            for (k, &v) in rest.iter().enumerate() {
+                if key[v as usize] < ku {
+                    ku = key[v as usize];
+                    at = k;
                 }
             }
-            in_tree[u] = true;
+            let v = rest.swap_remove(at) as usize;
             tree += ku;
-            if parent[u] != usize::MAX {
-                degree[u] += 1;
-                degree[parent[u]] += 1;
-            }
+            degree[v] += 1;
+            degree[parent[v] as usize] += 1;
+            u = v;
             let row = &dist[u * n..(u + 1) * n];
             let pu = pi[u];
-            for v in 0..n {
-                if !in_tree[v] {
-                    let c = row[v] as f64 + pu + pi[v];
-                    if c < key[v] {
-                        key[v] = c;
-                        parent[v] = u;
-                    }
+            for &w in &rest {
+                let w = w as usize;
+                let c = row[w] as f64 + pu + pi[w];
+                if c < key[w] {
+                    key[w] = c;
+                    parent[w] = u as u32;
                 }
             }
         }
+        let _ = u;
         // the extra node: to the start, and to the cheapest other cell (the end)
         let end = (0..n)
             .filter(|&v| v != s)
