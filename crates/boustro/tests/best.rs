@@ -105,6 +105,18 @@ fn real_maps() -> Vec<Case> {
             target: Target::None,
         });
     }
+    // H3 from the top-left corner, as the paper's Figure 3 starts it
+    let g = read_map(&repo().join("maps/h3.map"), ReadOptions::default()).unwrap();
+    let start = g
+        .free_cells()
+        .min_by_key(|&c| (c.dist2(Cell::new(0, 0)), c.row, c.col))
+        .unwrap();
+    v.push(Case {
+        name: "h3 top-left".to_string(),
+        grid: g,
+        start,
+        target: Target::None,
+    });
     v.extend(robot_maps());
     if let Some(dir) = shared_maps() {
         for (f, t) in [

@@ -91,8 +91,8 @@ impl Planner for Best {
         let decompose_time = t0.elapsed() - paper_time;
 
         let t1 = Instant::now();
-        let mut candidates = candidates(grid, &board, start, opts);
         let (paper_len, paper_turns) = score(&paper_path.cells);
+        let mut candidates = candidates(grid, &board, start, opts, paper_turns);
         candidates.push(paper_path.cells);
         let cells = choose(candidates, paper_len, paper_turns, opts.turn_weight);
         let sequence_time = t1.elapsed() + paper_time;
@@ -133,8 +133,9 @@ impl Best {
         check_start(grid, start)?;
         let reach = reachable(grid, start);
         let board = Board::new(grid, &reach, opts.connectivity);
-        let mut walks = candidates(grid, &board, start, opts);
-        walks.push(super::Paper.plan(grid, start, opts)?.path.cells);
+        let paper = super::Paper.plan(grid, start, opts)?.path.cells;
+        let mut walks = candidates(grid, &board, start, opts, score(&paper).1);
+        walks.push(paper);
         Ok(walks.iter().map(|w| score(w)).collect())
     }
 }
@@ -147,7 +148,13 @@ impl Best {
 /// then gets iterated local search. This runs once per turn cost (about 0, 0.5 and 2
 /// length units per turn), then the continuations fill in between; [`choose`] decides
 /// between the results with the user's `turn_weight`.
-fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Vec<Vec<Cell>> {
+fn candidates(
+    grid: &Grid,
+    board: &Board,
+    start: Cell,
+    opts: &PlanOptions,
+    paper_turns: usize,
+) -> Vec<Vec<Cell>> {
     let s = board.pos(start);
     let mut search = Search::new(board.free.len());
     let mut walks: Vec<Vec<Cell>> = Vec::new();
@@ -278,6 +285,11 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
         } else {
             (board, &mut m_rows, &mut search)
         };
+        let home = b.pos(if flip { t_start } else { start });
+        // the last step's (turn cost, order, fewer turns than the paper's)
+        let from_turn = variants.get(from).map_or(DEFAULT_TURN, |v| v.0);
+        let first = walks.get(from).map(|w| score(w).1 < paper_turns);
+        let mut last: Option<(u32, Vec<u32>, bool)> = first.map(|f| (from_turn, ids.clone(), f));
         for &(turn, per_cell) in steps {
             let params = tsp::Params {
                 turn,
@@ -286,8 +298,41 @@ fn candidates(grid: &Grid, board: &Board, start: Cell, opts: &PlanOptions) -> Ve
             };
             let kicks = kicks_for(b.count, per_cell);
             tsp::improve(m, &mut ids, false, &params, kicks);
-            let home = b.pos(if flip { t_start } else { start });
-            walks.push(walk_of(b, m, &ids, home, opts, search, flip));
+            let w = walk_of(b, m, &ids, home, opts, search, flip);
+            let fewer = score(&w).1 < paper_turns;
+            walks.push(w);
+            // the step crossed the paper's turn count: bisect the turn cost between the
+            // two, from the order with fewer turns, for the shortest walk that keeps them
+            if let Some((t0, ids0, f0)) = last.take()
+                && f0 != fewer
+            {
+                let (mut c_few, mut order, mut c_more) = if f0 {
+                    (t0, ids0, turn)
+                } else {
+                    (turn, ids.clone(), t0)
+                };
+                for _ in 0..BISECTIONS {
+                    let c = c_few.midpoint(c_more);
+                    if c == c_few || c == c_more {
+                        break;
+                    }
+                    let mut probe = order.clone();
+                    let params = tsp::Params {
+                        turn: c,
+                        turn_links: true,
+                        ..base
+                    };
+                    tsp::improve(m, &mut probe, false, &params, kicks);
+                    let w = walk_of(b, m, &probe, home, opts, search, flip);
+                    if score(&w).1 < paper_turns {
+                        (c_few, order) = (c, probe);
+                    } else {
+                        c_more = c;
+                    }
+                    walks.push(w);
+                }
+            }
+            last = Some((turn, ids.clone(), fewer));
         }
     }
     // the constructions themselves, unimproved, as low-turn fallbacks
@@ -314,6 +359,10 @@ const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
     (1, &[(12, 0.1), (9, 0.1), (6, 0.1)]),
     (2, &[(30, 0.1), (20, 0.1)]),
 ];
+
+/// Bisection steps on the turn cost where a continuation step crosses the paper's turn
+/// count.
+const BISECTIONS: usize = 2;
 
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
