@@ -855,7 +855,7 @@ fn target(case: &Case) -> Option<f64> {
 }
 
 /// `best`'s outcome on map `i`.
-fn best_report<'a>(results: &'a [Vec<Outcome>], i: usize) -> Option<&'a Report> {
+fn best_report(results: &[Vec<Outcome>], i: usize) -> Option<&Report> {
     let k = WHO.iter().position(|&x| x == Who::Ours("best"))?;
     match &results[i][k] {
         Outcome::Ran { report, .. } => Some(report),
@@ -915,7 +915,7 @@ fn optimum_section(
     );
     let _ = writeln!(
         w,
-        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK. So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below HK / LB cannot be met by any planner. Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
+        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK (nor than LB'; the ascent can stop a little below LB'). So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below max(HK, LB') / LB cannot be met by any planner. Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
     );
     let _ = writeln!(
         w,
@@ -935,8 +935,12 @@ fn optimum_section(
             Outcome::Ran { report, .. } => Some(report.total_path),
             _ => None,
         });
+        // both are lower bounds; the ascent can stop below LB'
+        let floor = hk.max(lb2);
         let verdict = match target(c) {
-            Some(t) if hk / lb > t + 1e-9 => format!("{t}: impossible (HK / LB > {t})"),
+            Some(t) if floor / lb > t + 1e-9 => {
+                format!("{t}: impossible (max(HK, LB') / LB > {t})")
+            }
             Some(t) if b.length_over_lower_bound <= t + 1e-9 => format!("{t}: met"),
             Some(t) => format!("{t}: missed"),
             None => "-".to_string(),

@@ -271,6 +271,47 @@ fn valid_complete_and_never_longer_than_paper_on_every_family() {
     }
 }
 
+/// The Held-Karp bound is a certified lower bound: no planner's legal complete walk is
+/// shorter, on any family; and it is never below LB.
+#[test]
+fn no_walk_beats_the_held_karp_bound() {
+    let opts = PlanOptions::default();
+    let mut checked = 0;
+    for c in small_families(20) {
+        let mut shortest = f64::INFINITY;
+        // every planner whose walk is legal and complete (the baselines' walks may jump)
+        for p in boustro::planners::planners() {
+            let plan = p.plan(&c.grid, c.start, &opts).unwrap();
+            let v = validate(&c.grid, &plan.path, plan.length());
+            if v.is_valid() && Report::new(&c.grid, &plan.path).coverage_pct == 100.0 {
+                shortest = shortest.min(plan.length());
+            }
+        }
+        let (best, _, _) = run("best", &c, &opts);
+        assert!(shortest <= best.length() + 1e-9);
+        let hk =
+            boustro::metrics::held_karp_bound(&c.grid, c.start, opts.connectivity, shortest, 400)
+                .expect("a small map");
+        let reach = boustro::grid::components::reachable(&c.grid, c.start)
+            .iter()
+            .filter(|&&r| r)
+            .count();
+        assert!(
+            hk <= shortest + 1e-6,
+            "{}: HK {hk} > walk {shortest}",
+            c.name
+        );
+        assert!(
+            hk >= (reach - 1) as f64 - 1e-6,
+            "{}: HK {hk} below LB {}",
+            c.name,
+            reach - 1
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 7);
+}
+
 #[test]
 fn exact_on_trees() {
     for seed in 0..4 {

@@ -66,9 +66,10 @@ pub fn held_karp_bound(
     if n <= 1 {
         return Some(0.0);
     }
-    let s = cells
-        .binary_search(&grid.index(start))
-        .expect("the start is reachable");
+    // the start is reachable from itself, so it is among the cells
+    let Ok(s) = cells.binary_search(&grid.index(start)) else {
+        return None;
+    };
     let dist = distances(grid, &cells, conn);
 
     let mut pi = vec![0.0f64; n];
@@ -87,7 +88,6 @@ pub fn held_karp_bound(
         rest.clear();
         rest.extend(1..n as u32);
         let mut tree = 0.0;
-        let mut u = 0usize;
         for v in 1..n {
             key[v] = dist[v] as f64 + pi[0] + pi[v];
             parent[v] = 0;
@@ -106,24 +106,25 @@ pub fn held_karp_bound(
             tree += ku;
             degree[v] += 1;
             degree[parent[v] as usize] += 1;
-            u = v;
-            let row = &dist[u * n..(u + 1) * n];
-            let pu = pi[u];
+            let row = &dist[v * n..(v + 1) * n];
+            let pu = pi[v];
             for &w in &rest {
                 let w = w as usize;
                 let c = row[w] as f64 + pu + pi[w];
                 if c < key[w] {
                     key[w] = c;
-                    parent[w] = u as u32;
+                    parent[w] = v as u32;
                 }
             }
         }
-        let _ = u;
         // the extra node: to the start, and to the cheapest other cell (the end)
-        let end = (0..n)
+        let Some(end) = (0..n)
             .filter(|&v| v != s)
             .min_by(|&a, &b| pi[a].total_cmp(&pi[b]).then(a.cmp(&b)))
-            .expect("two cells or more");
+        else {
+            // n >= 2, so there is another cell
+            return None;
+        };
         degree[s] += 1;
         degree[end] += 1;
         let value = tree + pi[s] + pi[end] - 2.0 * pi.iter().sum::<f64>();
