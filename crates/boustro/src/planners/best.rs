@@ -369,9 +369,12 @@ const DEFAULT_TURN: u32 = 15;
 
 /// Rounds of iterated local search for a map of `count` reachable cells: `per_cell`
 /// for each cell, counting small maps as [`SMALL`] cells (a kick on a small map is
-/// cheap, and its few candidates decide more there), at most 50 000.
+/// cheap, and its few candidates decide more there) but at most 10 a cell, and at most
+/// 50 000 in all.
 fn kicks_for(count: usize, per_cell: f64) -> usize {
-    ((count.max(SMALL) as f64 * per_cell) as usize).min(50_000)
+    ((count.max(SMALL) as f64 * per_cell) as usize)
+        .min(10 * count)
+        .min(50_000)
 }
 
 /// Maps of fewer reachable cells get the kicks of a map of this many (see [`kicks_for`]).
