@@ -9,8 +9,10 @@
 //! - otherwise builds several walks: greedy cover walks ([`greedy`]: the unvisited
 //!   neighbour that does not cut the unvisited region locally, then with the fewest
 //!   unvisited onward neighbours; when stuck, the geodesically nearest unvisited cell,
-//!   or beyond 1024 settled cells the nearest as the crow flies) and
-//!   whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
+//!   or beyond 1024 settled cells the nearest as the crow flies; and a room-by-room
+//!   variant where one-wide doors split the map into rooms: each room finished before
+//!   the walk steps through a door, the rooms in the order of a shortest open path
+//!   between them) and whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
 //!   transposed map, along columns;
 //! - improves their first-visit orders (every construction for the length variant, the
 //!   best one by the variant's objective for the others) by 2-opt and Or-opt with
@@ -167,14 +169,22 @@ fn candidates(
         greedy::Knobs {
             avoid_split: true,
             straight_first: false,
+            rooms: false,
         },
         greedy::Knobs {
             avoid_split: false,
             straight_first: false,
+            rooms: false,
         },
         greedy::Knobs {
             avoid_split: true,
             straight_first: true,
+            rooms: false,
+        },
+        greedy::Knobs {
+            avoid_split: true,
+            straight_first: false,
+            rooms: true,
         },
     ];
     if tier == Tier::Fast {

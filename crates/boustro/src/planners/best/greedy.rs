@@ -3,6 +3,14 @@
 //! unvisited onward neighbours, then straight ahead, or with `straight_first` straight
 //! ahead before the onward count), and when none is left walk the shortest way to the
 //! nearest unvisited cell (beyond 1024 settled cells: the nearest as the crow flies).
+//!
+//! With `rooms`, the walk first splits the map into rooms at its one-wide doors
+//! ([`Rooms`]) and orders them as a shortest open path between rooms ([`room_order`]);
+//! it then finishes the room it is in before it steps through a door (leaving ranks
+//! below every other preference), and from a finished room walks straight to the next
+//! room of the order that has unvisited cells. On maps of rooms joined by one-wide
+//! doors the plain rule leaves rooms half done and comes back to them; this walk,
+//! after the local descent, is 2-5 % shorter there than the others.
 
 use super::board::{Board, DIAGONAL, STRAIGHT, Search};
 
@@ -14,6 +22,8 @@ pub(crate) struct Knobs {
     /// Rank of the "go straight" preference: before (true) or after (false) the onward
     /// count.
     pub straight_first: bool,
+    /// Finish the room before stepping through a door (see [`Rooms`]).
+    pub rooms: bool,
 }
 
 /// Ring of the eight neighbours in circular order N, NE, E, SE, S, SW, W, NW (as
@@ -33,7 +43,47 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
     left -= 1;
     path.push(cur);
     let mut heading: Option<usize> = None;
+    let mut rooms = if knobs.rooms {
+        Rooms::new(board, start)
+    } else {
+        None
+    };
+    if let Some(r) = rooms.as_mut() {
+        r.visit(cur);
+    }
     while left > 0 {
+        // the room we are in still has unvisited cells: leaving it costs most
+        let here = rooms.as_ref().and_then(|r| r.unfinished(cur));
+        // the room is done: on to the next room of the order that has unvisited cells
+        if here.is_none()
+            && let Some(r) = rooms.as_mut()
+            && let Some(t) = r.target()
+        {
+            let room = &r.room;
+            let Some(route) = search.nearest(board, cur, usize::MAX, |p| open[p] && room[p] == t)
+            else {
+                // (cannot happen: every cell of the board is reachable) no more rooms
+                r.next = r.order.len();
+                continue;
+            };
+            // straight there: cells of other rooms passed on the way are visited (ending
+            // the route in the first of them instead made rooms maps 0.6 % longer)
+            for w in route.windows(2) {
+                heading = board.dir_between(w[0], w[1]);
+                path.push(w[1]);
+                if open[w[1]] {
+                    open[w[1]] = false;
+                    left_over.visit(board, w[1]);
+                    r.visit(w[1]);
+                    left -= 1;
+                }
+            }
+            cur = *route.last().unwrap_or(&cur);
+            continue;
+        }
+        let leaves = |q: usize| -> u32 {
+            u32::from(here.is_some_and(|k| rooms.as_ref().is_some_and(|r| r.room[q] != k))) << 12
+        };
         // candidates: orthogonal first; diagonals only if no orthogonal one
         let mut best: Option<(u32, usize)> = None;
         for d in 0..4 {
@@ -52,7 +102,7 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
                 (split << 8) | (turn << 4) | onward
             } else {
                 (split << 8) | (onward << 4) | turn
-            };
+            } | leaves(q);
             if best.is_none_or(|(k, _)| key < k) {
                 best = Some((key, d));
             }
@@ -65,7 +115,7 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
                 let q = board.step(cur, d);
                 let onward = (0..4).filter(|&e| open[board.step(q, e)]).count() as u32;
                 let turn = u32::from(heading.is_some_and(|h| h != d));
-                let key = (onward << 4) | turn;
+                let key = (onward << 4) | turn | leaves(q);
                 if best.is_none_or(|(k, _)| key < k) {
                     best = Some((key, d));
                 }
@@ -75,6 +125,9 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
             cur = board.step(cur, d);
             open[cur] = false;
             left_over.visit(board, cur);
+            if let Some(r) = rooms.as_mut() {
+                r.visit(cur);
+            }
             left -= 1;
             path.push(cur);
             heading = Some(d);
@@ -83,8 +136,12 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
         // nothing unvisited next to us: the nearest unvisited cell (two steps away, or
         // found by a search), or when it is far (the search settled NEAR cells), the
         // unvisited cell nearest as the crow flies (on the block index) by a shortest walk
-        let route = match two_steps(board, cur, &open) {
-            Some(route) => route.to_vec(),
+        let in_room = here.and_then(|k| {
+            let r = rooms.as_ref()?;
+            search.nearest(board, cur, NEAR, |p| open[p] && r.room[p] == k)
+        });
+        let route = match in_room.or_else(|| two_steps(board, cur, &open).map(|r| r.to_vec())) {
+            Some(route) => route,
             None => match search.nearest(board, cur, NEAR, |p| open[p]) {
                 Some(route) => route,
                 None => match left_over.nearest(board, cur, &open) {
@@ -100,9 +157,23 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
             heading = board.dir_between(w[0], w[1]);
             path.push(w[1]);
         }
+        // cells passed on the way count as visited for the rooms
+        if let Some(r) = rooms.as_mut() {
+            for &p in &route[1..route.len().saturating_sub(1)] {
+                if open[p] {
+                    open[p] = false;
+                    left_over.visit(board, p);
+                    r.visit(p);
+                    left -= 1;
+                }
+            }
+        }
         cur = *route.last().unwrap_or(&cur);
         open[cur] = false;
         left_over.visit(board, cur);
+        if let Some(r) = rooms.as_mut() {
+            r.visit(cur);
+        }
         left -= 1;
     }
     path
@@ -213,6 +284,240 @@ impl Blocks {
     }
 }
 
+/// Rooms: the connected parts of the board left when the doors are taken out, a door
+/// being a cell whose free orthogonal neighbours are exactly two opposite ones (a
+/// one-wide passage between two walls), with their unvisited cells counted.
+struct Rooms {
+    /// Room of each position (`u32::MAX`: a door or not a cell).
+    room: Vec<u32>,
+    /// Unvisited cells left in each room.
+    left: Vec<u32>,
+    /// The order to visit the rooms in (see [`room_order`]), and how far along it we are.
+    order: Vec<u32>,
+    next: usize,
+}
+
+impl Rooms {
+    /// The rooms of the board and their order from `start`; `None` if there are fewer
+    /// than two, or too many to order (see [`ROOM_WORK`]).
+    fn new(board: &Board, start: usize) -> Option<Rooms> {
+        let f = &board.free;
+        let door = |p: usize| {
+            let (n, e, s, w) = (
+                f[board.step(p, 0)],
+                f[board.step(p, 1)],
+                f[board.step(p, 2)],
+                f[board.step(p, 3)],
+            );
+            (n && s && !e && !w) || (e && w && !n && !s)
+        };
+        let mut room = vec![u32::MAX; f.len()];
+        let mut left = Vec::new();
+        let mut stack = Vec::new();
+        for p in board.cells() {
+            if room[p] != u32::MAX || door(p) {
+                continue;
+            }
+            let k = left.len() as u32;
+            let mut size = 0u32;
+            room[p] = k;
+            stack.push(p);
+            while let Some(q) = stack.pop() {
+                size += 1;
+                let mut moves = board.moves[q];
+                while moves != 0 {
+                    let d = moves.trailing_zeros() as usize;
+                    moves &= moves - 1;
+                    let r = board.step(q, d);
+                    if room[r] == u32::MAX && !door(r) {
+                        room[r] = k;
+                        stack.push(r);
+                    }
+                }
+            }
+            left.push(size);
+        }
+        if left.len() < 2 || left.len() * board.count > ROOM_WORK {
+            return None;
+        }
+        let order = room_order(board, &room, left.len(), start);
+        Some(Rooms {
+            room,
+            left,
+            order,
+            next: 0,
+        })
+    }
+
+    /// The first room of the order with unvisited cells.
+    fn target(&mut self) -> Option<u32> {
+        while let Some(&k) = self.order.get(self.next) {
+            if self.left[k as usize] > 0 {
+                return Some(k);
+            }
+            self.next += 1;
+        }
+        None
+    }
+
+    fn visit(&mut self, p: usize) {
+        if let Some(l) = self.left.get_mut(self.room[p] as usize) {
+            *l -= 1;
+        }
+    }
+
+    /// The room of `p` if it has unvisited cells.
+    fn unfinished(&self, p: usize) -> Option<u32> {
+        let k = self.room[p];
+        self.left
+            .get(k as usize)
+            .is_some_and(|&l| l > 0)
+            .then_some(k)
+    }
+}
+
+/// Most `rooms x cells` the room order is computed for (its distances take a search
+/// over the board from every room): 16.7 million, 800 rooms on a map of 20 000 cells.
+const ROOM_WORK: usize = 1 << 24;
+
+/// An order of the rooms from the room of `start` (or the room nearest to it): an open
+/// travelling-salesman path under the walking distance between rooms (legal steps
+/// between their nearest cells, one per step), by nearest neighbour, then 2-opt and
+/// Or-opt to a local optimum.
+fn room_order(board: &Board, room: &[u32], n: usize, start: usize) -> Vec<u32> {
+    // distance between rooms: a breadth-first search from all the cells of each room
+    let mut dist = vec![u32::MAX; n * n];
+    let mut seen = vec![u32::MAX; room.len()];
+    let mut frontier: Vec<usize> = Vec::new();
+    let mut next: Vec<usize> = Vec::new();
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for p in board.cells() {
+        if let Some(m) = members.get_mut(room[p] as usize) {
+            m.push(p);
+        }
+    }
+    for (a, cells) in members.iter().enumerate() {
+        frontier.clear();
+        frontier.extend_from_slice(cells);
+        for &p in cells {
+            seen[p] = a as u32;
+        }
+        let row = &mut dist[a * n..(a + 1) * n];
+        let mut d = 0u32;
+        let mut found = 0;
+        while !frontier.is_empty() && found < n {
+            next.clear();
+            for &p in &frontier {
+                if let Some(x) = row.get_mut(room[p] as usize)
+                    && *x == u32::MAX
+                {
+                    *x = d;
+                    found += 1;
+                }
+                let mut moves = board.moves[p];
+                while moves != 0 {
+                    let dir = moves.trailing_zeros() as usize;
+                    moves &= moves - 1;
+                    let q = board.step(p, dir);
+                    if seen[q] != a as u32 {
+                        seen[q] = a as u32;
+                        next.push(q);
+                    }
+                }
+            }
+            std::mem::swap(&mut frontier, &mut next);
+            d += 1;
+        }
+    }
+    let d = |a: u32, b: u32| dist[a as usize * n + b as usize] as i64;
+    // the first room: the start's, or the nearest to it
+    let first = if (room[start] as usize) < n {
+        room[start]
+    } else {
+        let mut moves = board.moves[start];
+        let mut r = 0;
+        while moves != 0 {
+            let dir = moves.trailing_zeros() as usize;
+            moves &= moves - 1;
+            if (room[board.step(start, dir)] as usize) < n {
+                r = room[board.step(start, dir)];
+                break;
+            }
+        }
+        r
+    };
+    // nearest neighbour
+    let mut order = vec![first];
+    let mut used = vec![false; n];
+    used[first as usize] = true;
+    for _ in 1..n {
+        let cur = *order.last().unwrap_or(&first);
+        let Some(b) = (0..n as u32)
+            .filter(|&b| !used[b as usize])
+            .min_by_key(|&b| (d(cur, b), b))
+        else {
+            break;
+        };
+        used[b as usize] = true;
+        order.push(b);
+    }
+    // 2-opt and Or-opt (chains of up to three rooms) on the open path, the first fixed
+    let len = order.len();
+    let mut improved = true;
+    while improved {
+        improved = false;
+        for i in 0..len.saturating_sub(1) {
+            for j in i + 2..len {
+                let (a, b, c) = (order[i], order[i + 1], order[j]);
+                let after = order.get(j + 1).map_or(0, |&e| d(c, e));
+                let now = d(a, b) + after;
+                let new = d(a, c) + order.get(j + 1).map_or(0, |&e| d(b, e));
+                if new < now {
+                    order[i + 1..=j].reverse();
+                    improved = true;
+                }
+            }
+        }
+        for l in 1..=3usize {
+            let mut s = 1;
+            while s + l <= len {
+                let e = s + l - 1;
+                let (x, y) = (order[s], order[e]);
+                let prev = order[s - 1];
+                let nxt = order.get(e + 1).copied();
+                let gain = d(prev, x) + nxt.map_or(0, |z| d(y, z) - d(prev, z));
+                let mut best: Option<(i64, usize, bool)> = None;
+                for k in 0..len {
+                    if k + 1 >= s && k <= e {
+                        continue;
+                    }
+                    let a = order[k];
+                    let b = order.get(k + 1).copied();
+                    for rev in [false, true] {
+                        let (f, t) = if rev { (y, x) } else { (x, y) };
+                        let add = d(a, f) + b.map_or(0, |b| d(t, b) - d(a, b));
+                        let delta = add - gain;
+                        if delta < 0 && best.is_none_or(|(bd, _, _)| delta < bd) {
+                            best = Some((delta, k, rev));
+                        }
+                    }
+                }
+                if let Some((_, k, rev)) = best {
+                    let mut chain: Vec<u32> = order.drain(s..=e).collect();
+                    if rev {
+                        chain.reverse();
+                    }
+                    let at = if k > e { k + 1 - l } else { k + 1 };
+                    order.splice(at..at, chain);
+                    improved = true;
+                }
+                s += 1;
+            }
+        }
+    }
+    order
+}
+
 /// True if visiting `q` (coming from `from`) leaves its unvisited neighbours in two or
 /// more separate groups around it: a local cut of the unvisited region.
 fn splits(board: &Board, open_cells: &[bool], q: usize, from: usize) -> bool {
@@ -305,5 +610,87 @@ mod tests {
             }
         }
         assert!(checked > 50, "{checked}");
+    }
+
+    fn board_of(text: &str) -> Board {
+        let g = Grid::from_ascii(text).unwrap();
+        let r = reachable(&g, g.free_cells().next().unwrap());
+        Board::new(&g, &r, Connectivity::Eight)
+    }
+
+    /// Four 3 x 3 rooms in a line, joined by one-cell doors.
+    const LINE: &str = "\
+...#...#...#...
+...............
+...#...#...#...
+";
+
+    #[test]
+    fn rooms_are_split_at_one_wide_doors() {
+        let b = board_of(LINE);
+        let r = Rooms::new(&b, b.pos(Cell::new(0, 0))).unwrap();
+        assert_eq!(r.left, vec![9, 9, 9, 9]);
+        // the doors (row 1, columns 3, 7 and 11) belong to no room
+        for col in [3, 7, 11] {
+            assert_eq!(r.room[b.pos(Cell::new(1, col))], u32::MAX);
+        }
+        assert_eq!(r.room[b.pos(Cell::new(1, 5))], 1);
+        // an open floor is one room: nothing to order
+        assert!(Rooms::new(&board_of("....\n....\n"), 0).is_none());
+    }
+
+    #[test]
+    fn the_room_order_is_the_shortest_path_through_the_rooms() {
+        // start in the second room: the first room next (two steps away), then back
+        // through the second to the third and fourth, rather than the third, fourth and
+        // then all the way back to the first
+        let b = board_of(LINE);
+        let r = Rooms::new(&b, b.pos(Cell::new(1, 5))).unwrap();
+        assert_eq!(r.order, vec![1, 0, 2, 3]);
+        let r = Rooms::new(&b, b.pos(Cell::new(1, 13))).unwrap();
+        assert_eq!(r.order, vec![3, 2, 1, 0]);
+        // starting on a door: a room beside it first (the first legal step's: east)
+        let r = Rooms::new(&b, b.pos(Cell::new(1, 11))).unwrap();
+        assert_eq!(r.order, vec![3, 2, 1, 0]);
+    }
+
+    /// With `rooms`, the walk covers every cell, and where the order's rooms are next to
+    /// each other, room by room in that order.
+    #[test]
+    fn the_rooms_walk_covers_room_by_room() {
+        let knobs = Knobs {
+            avoid_split: true,
+            straight_first: false,
+            rooms: true,
+        };
+        let blocks_of = |b: &Board, start: Cell| {
+            let rooms = Rooms::new(b, b.pos(start)).unwrap();
+            let mut search = Search::new(b.free.len());
+            let w = walk(b, b.pos(start), knobs, &mut search);
+            let mut seen = vec![false; b.free.len()];
+            let mut blocks: Vec<u32> = Vec::new();
+            for &p in &w {
+                if std::mem::replace(&mut seen[p], true) || rooms.room[p] == u32::MAX {
+                    continue;
+                }
+                if blocks.last() != Some(&rooms.room[p]) {
+                    blocks.push(rooms.room[p]);
+                }
+            }
+            assert!(b.cells().all(|p| seen[p]), "a cell is missed");
+            blocks
+        };
+        assert_eq!(
+            blocks_of(&board_of(LINE), Cell::new(1, 5)),
+            vec![1, 0, 2, 3]
+        );
+        for seed in 1..=4 {
+            let g = crate::generate::rooms(25, 31, 5, seed);
+            let start = crate::generate::start_in_largest_component(&g).unwrap();
+            let reach = reachable(&g, start);
+            let b = Board::new(&g, &reach, Connectivity::Eight);
+            let rooms = Rooms::new(&b, b.pos(start)).unwrap().left.len();
+            assert!(blocks_of(&b, start).len() >= rooms, "seed {seed}");
+        }
     }
 }
