@@ -16,15 +16,15 @@
 //!   transposed map, along columns;
 //! - improves their first-visit orders (every construction for the length variant, the
 //!   best one by the variant's objective for the others) by 2-opt and Or-opt with
-//!   neighbour lists and exact distances, then by iterated local search from a fixed seed ([`tsp`]: chain kicks
-//!   near wasteful links, and run kicks that move a whole run of unit steps to a
+//!   neighbour lists and exact distances, then by iterated local search from a fixed
+//!   seed ([`tsp`]: chain kicks near wasteful links, and run kicks that move a whole run of unit steps to a
 //!   neighbour of its ends), under `length + c * turns` for three turn costs `c` (a
 //!   tie-break, half a step and about two steps), giving walks from shortest to fewest
 //!   turns;
 //! - fills in walks between those by continuation: from the shortest order up through
 //!   turn costs 30 and 60, from the low-turn order down through 12, 9 and 6, and from
-//!   the lowest-turn order down through 30 and 20, each step a short local search from
-//!   the last;
+//!   the lowest-turn order down through 30, 20, 15, 12 and 9, each step a short local
+//!   search from the last;
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
 //! Budget ([`Effort`], never the clock): `Fast` keeps the greedy walks as they come
@@ -363,11 +363,15 @@ fn candidates(
 }
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
-/// cell), each from the last.
+/// cell), each from the last. The lowest-turn order's steps below 20 find walks with
+/// fewer turns than the paper's close to the shortest where the other steps have none
+/// (10 %-random maps, seeds 4-6: 1.020 / 1082 turns -> 1.057 / 775, paper 794;
+/// 1.016 / 1048 -> 1.041 / 770, paper 800; 1.061 / 801 -> 1.054 / 803, paper 820),
+/// for 16 % more time.
 const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
     (0, &[(30, 0.1), (60, 0.1)]),
     (1, &[(12, 0.1), (9, 0.1), (6, 0.1)]),
-    (2, &[(30, 0.1), (20, 0.1)]),
+    (2, &[(30, 0.1), (20, 0.1), (15, 0.1), (12, 0.1), (9, 0.1)]),
 ];
 
 /// Bisection steps on the turn cost where a continuation step crosses the paper's turn
