@@ -12,15 +12,15 @@
 //!   or beyond 1024 settled cells the nearest as the crow flies; and a room-by-room
 //!   variant where one-wide doors split the map into rooms: each room finished before
 //!   the walk steps through a door, the rooms in the order of a shortest open path
-//!   between them) and whole-segment sweeps with geodesic transitions ([`sweep`]) along rows and, on the
-//!   transposed map, along columns;
+//!   between them) and whole-segment sweeps with geodesic transitions ([`sweep`])
+//!   along rows and, on the transposed map, along columns;
 //! - improves their first-visit orders (every construction for the length variant, the
 //!   best one by the variant's objective for the others) by 2-opt and Or-opt with
 //!   neighbour lists and exact distances, then by iterated local search from a fixed
-//!   seed ([`tsp`]: chain kicks near wasteful links, and run kicks that move a whole run of unit steps to a
-//!   neighbour of its ends), under `length + c * turns` for three turn costs `c` (a
-//!   tie-break, half a step and about two steps), giving walks from shortest to fewest
-//!   turns;
+//!   seed ([`tsp`]: chain kicks near wasteful links, and run kicks that move a whole
+//!   run of unit steps to a neighbour of its ends), under `length + c * turns` for
+//!   three turn costs `c` (a tie-break, half a step and about two steps), giving walks
+//!   from shortest to fewest turns;
 //! - fills in walks between those by continuation: from the shortest order up through
 //!   turn costs 30 and 60, from the low-turn order down through 12, 9 and 6, and from
 //!   the lowest-turn order down through 30, 20, 15, 12 and 9, each step a short local
