@@ -186,6 +186,11 @@ fn candidates(
             straight_first: false,
             rooms: true,
         },
+        greedy::Knobs {
+            avoid_split: false,
+            straight_first: false,
+            rooms: true,
+        },
     ];
     if tier == Tier::Fast {
         // the greedy walks as they come, no local search; above LARGE cells only the
