@@ -10,7 +10,7 @@ use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
 use boustro::metrics::{Report, validate};
 use boustro::{Cell, Effort, Grid, Plan, PlanOptions, default_start, planner};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 fn repo() -> PathBuf {
@@ -468,7 +468,7 @@ fn table() {
 }
 
 #[test]
-#[ignore = "debug view: BEST_MAP=rooms|random20|... prints visit counts"]
+#[ignore = "debug view: BEST_MAP=rooms|random20|...|FILE.map prints visit counts"]
 fn view() {
     let which = std::env::var("BEST_MAP").unwrap_or_else(|_| "rooms".into());
     let seed: u64 = std::env::var("BEST_SEED").map_or(1, |s| s.parse().unwrap());
@@ -478,6 +478,7 @@ fn view() {
         "random20" => generate::random(30, 30, 0.2, 1),
         "random30" => generate::random(30, 30, 0.3, 1),
         "h3" => read_map(&repo().join("maps/h3.map"), ReadOptions::default()).unwrap(),
+        f if f.ends_with(".map") => read_map(Path::new(f), ReadOptions::default()).unwrap(),
         _ => generate::boxes(30, 30, 8, 6, 1),
     };
     let c = case(which, g, Target::None);
