@@ -201,14 +201,15 @@ fn candidates(
             &knobs[..2]
         };
         for &k in ks {
-            let w = greedy::walk(board, s, k, &mut search);
-            walks.push(finish(board, w, s, opts, &mut search, false));
+            if let Some(w) = greedy::walk(board, s, k, &mut search) {
+                walks.push(finish(board, w, s, opts, &mut search, false));
+            }
         }
         return walks;
     }
     let mut rows: Vec<Vec<usize>> = knobs
         .iter()
-        .map(|&k| greedy::walk(board, s, k, &mut search))
+        .filter_map(|&k| greedy::walk(board, s, k, &mut search))
         .collect();
     rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();

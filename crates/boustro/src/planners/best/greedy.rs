@@ -30,8 +30,31 @@ pub(crate) struct Knobs {
 /// direction indices), and whether each is orthogonal.
 const RING: [usize; 8] = [0, 4, 1, 5, 2, 6, 3, 7];
 
-/// The greedy walk from `start` over every free cell of the board, as positions.
-pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Search) -> Vec<usize> {
+/// The greedy walk from `start` over every free cell of the board, as positions; `None`
+/// with `rooms` on a board without two rooms to order (the walk would be the one
+/// without `rooms`).
+pub(crate) fn walk(
+    board: &Board,
+    start: usize,
+    knobs: Knobs,
+    search: &mut Search,
+) -> Option<Vec<usize>> {
+    let rooms = if knobs.rooms {
+        Some(Rooms::new(board, start)?)
+    } else {
+        None
+    };
+    Some(cover(board, start, knobs, rooms, search))
+}
+
+/// [`walk`] with the rooms already found.
+fn cover(
+    board: &Board,
+    start: usize,
+    knobs: Knobs,
+    mut rooms: Option<Rooms>,
+    search: &mut Search,
+) -> Vec<usize> {
     // free and not yet visited (a visited cell is one of the board's that is not open)
     let mut open = board.free.clone();
     let mut left = board.count;
@@ -43,11 +66,6 @@ pub(crate) fn walk(board: &Board, start: usize, knobs: Knobs, search: &mut Searc
     left -= 1;
     path.push(cur);
     let mut heading: Option<usize> = None;
-    let mut rooms = if knobs.rooms {
-        Rooms::new(board, start)
-    } else {
-        None
-    };
     if let Some(r) = rooms.as_mut() {
         r.visit(cur);
     }
@@ -666,7 +684,7 @@ mod tests {
         let blocks_of = |b: &Board, start: Cell| {
             let rooms = Rooms::new(b, b.pos(start)).unwrap();
             let mut search = Search::new(b.free.len());
-            let w = walk(b, b.pos(start), knobs, &mut search);
+            let w = walk(b, b.pos(start), knobs, &mut search).unwrap();
             let mut seen = vec![false; b.free.len()];
             let mut blocks: Vec<u32> = Vec::new();
             for &p in &w {
