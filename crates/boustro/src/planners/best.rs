@@ -25,6 +25,10 @@
 //!   turn costs 30 and 60, from the low-turn order down through 12, 9 and 6, and from
 //!   the lowest-turn order down through 30, 20, 15, 12 and 9, each step a short local
 //!   search from the last;
+//! - with the return home, searches closed tours (the start first and last) instead of
+//!   open paths, so that the way back is part of what it shortens (den312d: 2571.6 ->
+//!   2532.3, the 32 x 32 room map 808.5 -> 777.6, H2 192.8 -> 189.4 where no closed
+//!   walk is shorter than 189);
 //! - keeps the paper's own plan as a floor: nothing longer than it is returned.
 //!
 //! Budget ([`Effort`], never the clock): `Fast` keeps the greedy walks as they come
@@ -230,6 +234,9 @@ fn candidates(
         (4 * DEFAULT_TURN, true, 0.1, false),
     ];
     let base = tsp::Params::default();
+    // with the return home the orders are closed tours (the start first and last), so
+    // the local search sees the way back
+    let closed = opts.return_home;
     let mut m_rows = tsp::Metric::new(board, &base);
     let mut m_cols = tsp::Metric::new(&t_board, &base);
     // budget by size, the same for every map of the size: medium maps get two variants,
@@ -260,8 +267,12 @@ fn candidates(
             let b = if flip { &t_board } else { board };
             for w in walks_of.iter() {
                 let mut ids: Vec<u32> = first_visits(b, w).iter().map(|&p| m.id_of(p)).collect();
+                // with the return home, a closed tour: the start again at the end
+                if closed && let Some(&home) = ids.first() {
+                    ids.push(home);
+                }
                 if descend_all {
-                    tsp::improve(m, &mut ids, false, &params, 0);
+                    tsp::improve(m, &mut ids, closed, &params, 0);
                 }
                 pool.push((tsp::objective(m, &ids, turn), flip, ids));
             }
@@ -277,7 +288,7 @@ fn candidates(
             (board, &mut m_rows, &mut search)
         };
         let kicks = kicks_for(b.count, per_cell);
-        tsp::improve(m, &mut ids, false, &params, kicks);
+        tsp::improve(m, &mut ids, closed, &params, kicks);
         let home = b.pos(if flip { t_start } else { start });
         walks.push(walk_of(b, m, &ids, home, opts, search, flip));
         finals.push((flip, ids));
@@ -313,7 +324,7 @@ fn candidates(
                 ..base
             };
             let kicks = kicks_for(b.count, per_cell);
-            tsp::improve(m, &mut ids, false, &params, kicks);
+            tsp::improve(m, &mut ids, closed, &params, kicks);
             let w = walk_of(b, m, &ids, home, opts, search, flip);
             let fewer = score(&w).1 < paper_turns;
             walks.push(w);
@@ -338,7 +349,7 @@ fn candidates(
                         turn_links: true,
                         ..base
                     };
-                    tsp::improve(m, &mut probe, false, &params, kicks);
+                    tsp::improve(m, &mut probe, closed, &params, kicks);
                     let w = walk_of(b, m, &probe, home, opts, search, flip);
                     if score(&w).1 < paper_turns {
                         (c_few, order) = (c, probe);
