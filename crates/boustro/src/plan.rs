@@ -182,7 +182,8 @@ impl Plan {
             .cells
             .windows(2)
             .map(|w| w[0].euclidean(w[1]))
-            .sum()
+            // fold from +0.0: a float `sum` of nothing is -0.0, printed "-0.000"
+            .fold(0.0, |a, b| a + b)
     }
 
     /// The transitions of the path, in order.
@@ -197,7 +198,10 @@ impl Plan {
                         from: *cells.first()?,
                         to: *cells.last()?,
                         kind,
-                        length: cells.windows(2).map(|w| w[0].euclidean(w[1])).sum(),
+                        length: cells
+                            .windows(2)
+                            .map(|w| w[0].euclidean(w[1]))
+                            .fold(0.0, |a, b| a + b),
                     })
                 }
                 LegKind::Sweep { .. } => None,

@@ -195,6 +195,29 @@ fn errors_for_bad_starts() {
     );
 }
 
+/// A start with nowhere to go: every planner returns the start alone, of length +0 (not
+/// -0, which prints as "-0.000"), and it is valid.
+#[test]
+fn a_lone_cell_is_covered_where_it_stands() {
+    let grid = Grid::from_ascii("###\n#.#\n###").unwrap();
+    let start = Cell::new(1, 1);
+    for p in planners() {
+        for return_home in [false, true] {
+            let opts = PlanOptions {
+                return_home,
+                ..PlanOptions::default()
+            };
+            let plan = boustro::plan(&grid, start, p.name(), &opts).unwrap();
+            assert_eq!(plan.path.cells, vec![start], "{}", p.name());
+            let r = Report::new(&grid, &plan.path);
+            for len in [plan.length(), r.total_path] {
+                assert!(len == 0.0 && len.is_sign_positive(), "{}: {len}", p.name());
+            }
+            assert!(validate(&grid, &plan.path, plan.length()).is_valid());
+        }
+    }
+}
+
 fn random_grid(rows: u32, cols: u32, seed: u64, pct: u64) -> Grid {
     let mut g = Grid::new(rows, cols);
     let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;

@@ -317,7 +317,11 @@ impl Report {
     /// Measure `path` on `grid`.
     pub fn new(grid: &Grid, path: &CoveragePath) -> Report {
         let cells = &path.cells;
-        let total_path: f64 = cells.windows(2).map(|w| move_length(w[0], w[1])).sum();
+        // fold from +0.0: a float `sum` of nothing is -0.0 (printed "-0.000")
+        let total_path: f64 = cells
+            .windows(2)
+            .map(|w| move_length(w[0], w[1]))
+            .fold(0.0, |a, b| a + b);
         let mut t = TransitionCounts::default();
         let mut sweeps = 0usize;
         let mut intra = 0.0;
