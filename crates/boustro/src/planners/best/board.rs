@@ -112,6 +112,20 @@ impl Board {
         self.free[self.step(p, a)] && self.free[self.step(p, b)]
     }
 
+    /// The cells one legal step from `p`, in direction order (N, E, S, W, then the
+    /// diagonals).
+    #[inline]
+    pub fn neighbours(&self, p: usize) -> impl Iterator<Item = usize> + '_ {
+        let mut moves = self.moves[p];
+        std::iter::from_fn(move || {
+            (moves != 0).then(|| {
+                let d = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                self.step(p, d)
+            })
+        })
+    }
+
     /// The direction of the unit step from `p` to `q`, if they are neighbours.
     pub fn dir_between(&self, p: usize, q: usize) -> Option<usize> {
         (0..8).find(|&d| self.step(p, d) == q)

@@ -342,11 +342,7 @@ impl Rooms {
             stack.push(p);
             while let Some(q) = stack.pop() {
                 size += 1;
-                let mut moves = board.moves[q];
-                while moves != 0 {
-                    let d = moves.trailing_zeros() as usize;
-                    moves &= moves - 1;
-                    let r = board.step(q, d);
+                for r in board.neighbours(q) {
                     if room[r] == u32::MAX && !door(r) {
                         room[r] = k;
                         stack.push(r);
@@ -432,11 +428,7 @@ fn room_order(board: &Board, room: &[u32], n: usize, start: usize) -> Vec<u32> {
                     *x = d;
                     found += 1;
                 }
-                let mut moves = board.moves[p];
-                while moves != 0 {
-                    let dir = moves.trailing_zeros() as usize;
-                    moves &= moves - 1;
-                    let q = board.step(p, dir);
+                for q in board.neighbours(p) {
                     if seen[q] != a as u32 {
                         seen[q] = a as u32;
                         next.push(q);
@@ -452,17 +444,11 @@ fn room_order(board: &Board, room: &[u32], n: usize, start: usize) -> Vec<u32> {
     let first = if (room[start] as usize) < n {
         room[start]
     } else {
-        let mut moves = board.moves[start];
-        let mut r = 0;
-        while moves != 0 {
-            let dir = moves.trailing_zeros() as usize;
-            moves &= moves - 1;
-            if (room[board.step(start, dir)] as usize) < n {
-                r = room[board.step(start, dir)];
-                break;
-            }
-        }
-        r
+        board
+            .neighbours(start)
+            .map(|q| room[q])
+            .find(|&r| (r as usize) < n)
+            .unwrap_or(0)
     };
     // nearest neighbour
     let mut order = vec![first];
