@@ -47,41 +47,62 @@ pub(crate) fn walk(
     Some(cover(board, start, knobs, rooms, search))
 }
 
+/// The cells not visited yet: the open mask, their count, the block index for far
+/// searches and, with rooms, the count per room.
+struct Unvisited {
+    open: Vec<bool>,
+    left: usize,
+    blocks: Blocks,
+    rooms: Option<Rooms>,
+}
+
+impl Unvisited {
+    /// Mark `p` visited (nothing if it already is).
+    fn visit(&mut self, board: &Board, p: usize) {
+        if std::mem::replace(&mut self.open[p], false) {
+            self.blocks.visit(board, p);
+            if let Some(r) = self.rooms.as_mut() {
+                r.visit(p);
+            }
+            self.left -= 1;
+        }
+    }
+}
+
 /// [`walk`] with the rooms already found.
 fn cover(
     board: &Board,
     start: usize,
     knobs: Knobs,
-    mut rooms: Option<Rooms>,
+    rooms: Option<Rooms>,
     search: &mut Search,
 ) -> Vec<usize> {
     // free and not yet visited (a visited cell is one of the board's that is not open)
-    let mut open = board.free.clone();
-    let mut left = board.count;
+    let mut u = Unvisited {
+        open: board.free.clone(),
+        left: board.count,
+        blocks: Blocks::new(board),
+        rooms,
+    };
     let mut path = Vec::with_capacity(board.count * 5 / 4 + 8);
-    let mut left_over = Blocks::new(board);
     let mut cur = start;
-    open[cur] = false;
-    left_over.visit(board, cur);
-    left -= 1;
+    u.visit(board, cur);
     path.push(cur);
     let mut heading: Option<usize> = None;
-    if let Some(r) = rooms.as_mut() {
-        r.visit(cur);
-    }
-    while left > 0 {
+    while u.left > 0 {
         // the room we are in still has unvisited cells: leaving it costs most
-        let here = rooms.as_ref().and_then(|r| r.unfinished(cur));
+        let here = u.rooms.as_ref().and_then(|r| r.unfinished(cur));
         // the room is done: on to the next room of the order that has unvisited cells
         if here.is_none()
-            && let Some(r) = rooms.as_mut()
-            && let Some(t) = r.target()
+            && let Some(t) = u.rooms.as_mut().and_then(Rooms::target)
         {
-            let room = &r.room;
-            let Some(route) = search.nearest(board, cur, usize::MAX, |p| open[p] && room[p] == t)
-            else {
+            let (open, rooms) = (&u.open, &u.rooms);
+            let in_t = |p: usize| open[p] && rooms.as_ref().is_some_and(|r| r.room[p] == t);
+            let Some(route) = search.nearest(board, cur, usize::MAX, in_t) else {
                 // (cannot happen: every cell of the board is reachable) no more rooms
-                r.next = r.order.len();
+                if let Some(r) = u.rooms.as_mut() {
+                    r.next = r.order.len();
+                }
                 continue;
             };
             // straight there: cells of other rooms passed on the way are visited (ending
@@ -89,18 +110,14 @@ fn cover(
             for w in route.windows(2) {
                 heading = board.dir_between(w[0], w[1]);
                 path.push(w[1]);
-                if open[w[1]] {
-                    open[w[1]] = false;
-                    left_over.visit(board, w[1]);
-                    r.visit(w[1]);
-                    left -= 1;
-                }
+                u.visit(board, w[1]);
             }
             cur = *route.last().unwrap_or(&cur);
             continue;
         }
+        let open = &u.open;
         let leaves = |q: usize| -> u32 {
-            u32::from(here.is_some_and(|k| rooms.as_ref().is_some_and(|r| r.room[q] != k))) << 12
+            u32::from(here.is_some_and(|k| u.rooms.as_ref().is_some_and(|r| r.room[q] != k))) << 12
         };
         // candidates: orthogonal first; diagonals only if no orthogonal one
         let mut best: Option<(u32, usize)> = None;
@@ -111,7 +128,7 @@ fn cover(
             }
             let onward = (0..4).filter(|&e| open[board.step(q, e)]).count() as u32;
             let split = if knobs.avoid_split {
-                u32::from(splits(board, &open, q, cur))
+                u32::from(splits(board, open, q, cur))
             } else {
                 0
             };
@@ -141,12 +158,7 @@ fn cover(
         }
         if let Some((_, d)) = best {
             cur = board.step(cur, d);
-            open[cur] = false;
-            left_over.visit(board, cur);
-            if let Some(r) = rooms.as_mut() {
-                r.visit(cur);
-            }
-            left -= 1;
+            u.visit(board, cur);
             path.push(cur);
             heading = Some(d);
             continue;
@@ -155,14 +167,14 @@ fn cover(
         // found by a search), or when it is far (the search settled NEAR cells), the
         // unvisited cell nearest as the crow flies (on the block index) by a shortest walk
         let in_room = here.and_then(|k| {
-            let r = rooms.as_ref()?;
+            let r = u.rooms.as_ref()?;
             search.nearest(board, cur, NEAR, |p| open[p] && r.room[p] == k)
         });
-        let route = match in_room.or_else(|| two_steps(board, cur, &open).map(|r| r.to_vec())) {
+        let route = match in_room.or_else(|| two_steps(board, cur, open).map(|r| r.to_vec())) {
             Some(route) => route,
             None => match search.nearest(board, cur, NEAR, |p| open[p]) {
                 Some(route) => route,
-                None => match left_over.nearest(board, cur, &open) {
+                None => match u.blocks.nearest(board, cur, open) {
                     Some(t) => match search.route(board, cur, t) {
                         Some(route) => route,
                         None => break,
@@ -174,25 +186,13 @@ fn cover(
         for w in route.windows(2) {
             heading = board.dir_between(w[0], w[1]);
             path.push(w[1]);
-        }
-        // cells passed on the way count as visited for the rooms
-        if let Some(r) = rooms.as_mut() {
-            for &p in &route[1..route.len().saturating_sub(1)] {
-                if open[p] {
-                    open[p] = false;
-                    left_over.visit(board, p);
-                    r.visit(p);
-                    left -= 1;
-                }
+            // cells passed on the way count as visited for the rooms
+            if u.rooms.is_some() {
+                u.visit(board, w[1]);
             }
         }
         cur = *route.last().unwrap_or(&cur);
-        open[cur] = false;
-        left_over.visit(board, cur);
-        if let Some(r) = rooms.as_mut() {
-            r.visit(cur);
-        }
-        left -= 1;
+        u.visit(board, cur);
     }
     path
 }
