@@ -287,7 +287,9 @@ pub struct Report {
     pub turn_degrees: f64,
     /// Moves in the walk.
     pub steps: usize,
-    /// `reachable_cells - 1`: no walk covering every reachable cell is shorter.
+    /// `reachable_cells - 1`: no walk covering every reachable cell is shorter; for a
+    /// walk that ends where it began (a return home), `reachable_cells` when there are
+    /// two or more: a closed walk through `n` cells takes at least `n` steps.
     pub lower_bound: f64,
     /// `total_path / lower_bound` (1 when the lower bound is 0).
     pub length_over_lower_bound: f64,
@@ -365,7 +367,12 @@ impl Report {
         let covered_cells = (0..grid.len()).filter(|&i| reach[i] && visited[i]).count();
         let (turns, turn_degrees) = turns(cells);
         let free = grid.free_count() as f64;
-        let lower_bound = reachable_cells.saturating_sub(1) as f64;
+        let closed = cells.len() > 1 && cells.first() == cells.last();
+        let lower_bound = if closed && reachable_cells > 1 {
+            reachable_cells as f64
+        } else {
+            reachable_cells.saturating_sub(1) as f64
+        };
         let ratio = |a: f64, b: f64| if b > 0.0 { a / b } else { 0.0 };
         Report {
             cells: sweeps,
@@ -523,6 +530,15 @@ mod tests {
         assert_eq!(r.turns, 2);
         // Eq. 9/12 use all free grids of the map, as printed
         assert!((r.path_efficiency - 2.0).abs() < 1e-12);
+        // back at the start: a closed walk through 4 cells takes at least 4 steps
+        let home = path(
+            Cell::new(0, 0),
+            &[(0, 0), (0, 1), (1, 1), (1, 0), (0, 0)],
+            Connectivity::Four,
+        );
+        let r = Report::new(&g, &home);
+        assert_eq!(r.lower_bound, 4.0);
+        assert_eq!(r.length_over_lower_bound, 1.0);
     }
 
     #[test]
