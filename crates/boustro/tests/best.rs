@@ -348,17 +348,18 @@ fn return_home_ends_at_the_start() {
     let (plan, _, _) = run("best", &c, &opts);
     assert_eq!(plan.path.cells.last(), Some(&c.start));
     // the search sees the way back: on H2 the closed walk comes within 1 % of the
-    // closed lower bound, one step per free cell (the open walk plus the shortest way
-    // home: 192.83, 2 %)
+    // closed lower bound, one step per reachable cell (the open walk plus the shortest
+    // way home: 192.83, 2 %)
     let h2 = read_map(&repo().join("maps/h2.map"), ReadOptions::default()).unwrap();
     let c = case("h2".into(), h2, Target::None);
     let (plan, r, _) = run("best", &c, &opts);
     assert_eq!(plan.path.cells.last(), Some(&c.start));
-    let cells = c.grid.free_count() as f64;
+    assert_eq!(r.lower_bound, r.reachable_cells as f64);
     assert!(
-        r.total_path <= 1.01 * cells,
-        "{} > 1.01 x {cells}",
-        r.total_path
+        r.length_over_lower_bound <= 1.01,
+        "{} / {}",
+        r.total_path,
+        r.lower_bound
     );
 }
 

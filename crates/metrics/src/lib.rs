@@ -15,7 +15,8 @@
 //!   are the same ratio, one in percent; neither is a coverage measure). Honest metrics
 //!   sit beside them: coverage of the *reachable* free cells, revisits, turns, and the
 //!   length over the lower bound `reachable - 1` (every free cell entered once).
-//! - **Lower bounds to judge a walk by.** `reachable - 1`; [`revisit_lower_bound`] adds
+//! - **Lower bounds to judge a walk by.** `reachable - 1` (`reachable` for a walk that
+//!   ends where it began, as with a return home); [`revisit_lower_bound`] adds
 //!   the revisits cut cells force (exact on trees, linear time); [`held_karp_bound`] is
 //!   the 1-tree bound on the shortest cover walk (it sees every kind of waste; quadratic
 //!   memory, for maps of up to [`HELD_KARP_MAX_CELLS`] cells).

@@ -11,8 +11,8 @@
 //!   unvisited onward neighbours; when stuck, the geodesically nearest unvisited cell,
 //!   or beyond 1024 settled cells the nearest as the crow flies; and a room-by-room
 //!   variant where one-wide doors split the map into rooms: each room finished before
-//!   the walk steps through a door, the rooms in the order of a shortest open path
-//!   between them) and whole-segment sweeps with geodesic transitions ([`sweep`])
+//!   the walk steps out, the rooms in the order of a short open path between them)
+//!   and whole-segment sweeps with geodesic transitions ([`sweep`])
 //!   along rows and, on the transposed map, along columns;
 //! - improves their first-visit orders (every construction for the length variant, the
 //!   best one by the variant's objective for the others) by 2-opt and Or-opt with
@@ -205,15 +205,16 @@ fn candidates(
             &knobs[..2]
         };
         for &k in ks {
-            if let Some(w) = greedy::walk(board, s, k, &mut search) {
+            if let Some(w) = greedy::walk(board, s, k, None, &mut search) {
                 walks.push(finish(board, w, s, opts, &mut search, false));
             }
         }
         return walks;
     }
+    let rooms = greedy::Rooms::new(board, s);
     let mut rows: Vec<Vec<usize>> = knobs
         .iter()
-        .filter_map(|&k| greedy::walk(board, s, k, &mut search))
+        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), &mut search))
         .collect();
     rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();

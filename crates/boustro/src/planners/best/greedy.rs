@@ -5,10 +5,12 @@
 //! nearest unvisited cell (beyond 1024 settled cells: the nearest as the crow flies).
 //!
 //! With `rooms`, the walk first splits the map into rooms at its one-wide doors
-//! ([`Rooms`]) and orders them as a shortest open path between rooms ([`room_order`]);
-//! it then finishes the room it is in before it steps through a door (leaving ranks
-//! below every other preference), and from a finished room walks straight to the next
-//! room of the order that has unvisited cells. On maps of rooms joined by one-wide
+//! ([`Rooms`]) and orders them as a short open path between rooms ([`room_order`]:
+//! nearest neighbour, 2-opt, Or-opt); it then finishes the room it is in before it
+//! steps out (a step out ranks below every other preference, and below a diagonal step
+//! or a search for the room's nearest unvisited cell within 1024 settled cells), and
+//! from a finished room walks straight to the next room of the order that has
+//! unvisited cells, visiting the cells it passes on the way. On maps of rooms joined by one-wide
 //! doors the plain rule leaves rooms half done and comes back to them; this walk,
 //! after the local descent, is 2-5 % shorter there than the others.
 
@@ -30,17 +32,18 @@ pub(crate) struct Knobs {
 /// direction indices), and whether each is orthogonal.
 const RING: [usize; 8] = [0, 4, 1, 5, 2, 6, 3, 7];
 
-/// The greedy walk from `start` over every free cell of the board, as positions; `None`
-/// with `rooms` on a board without two rooms to order (the walk would be the one
-/// without `rooms`).
+/// The greedy walk from `start` over every free cell of the board, as positions; with
+/// `knobs.rooms`, room by room through `rooms` (see [`Rooms::new`]), and `None` when
+/// there are none to go by.
 pub(crate) fn walk(
     board: &Board,
     start: usize,
     knobs: Knobs,
+    rooms: Option<&Rooms>,
     search: &mut Search,
 ) -> Option<Vec<usize>> {
     let rooms = if knobs.rooms {
-        Some(Rooms::new(board, start)?)
+        Some(rooms?.clone())
     } else {
         None
     };
@@ -142,7 +145,10 @@ fn cover(
                 best = Some((key, d));
             }
         }
-        if best.is_none() && board.ndirs == 8 {
+        // the best straight step leaves an unfinished room: a diagonal step inside it,
+        // or failing that the search for its nearest unvisited cell below, comes first
+        let leaving = best.is_some_and(|(k, _)| k >> 12 != 0);
+        if (best.is_none() || leaving) && board.ndirs == 8 {
             for d in 4..8 {
                 if !board.can(cur, d) || !open[board.step(cur, d)] {
                     continue;
@@ -156,20 +162,29 @@ fn cover(
                 }
             }
         }
-        if let Some((_, d)) = best {
+        let in_room = |search: &mut Search| {
+            let k = here?;
+            let r = u.rooms.as_ref()?;
+            search.nearest(board, cur, NEAR, |p| open[p] && r.room[p] == k)
+        };
+        let mut route_in_room = None;
+        if best.is_some_and(|(k, _)| k >> 12 != 0) {
+            route_in_room = in_room(search);
+        }
+        if route_in_room.is_none()
+            && let Some((_, d)) = best
+        {
             cur = board.step(cur, d);
             u.visit(board, cur);
             path.push(cur);
             heading = Some(d);
             continue;
         }
-        // nothing unvisited next to us: the nearest unvisited cell (two steps away, or
-        // found by a search), or when it is far (the search settled NEAR cells), the
-        // unvisited cell nearest as the crow flies (on the block index) by a shortest walk
-        let in_room = here.and_then(|k| {
-            let r = u.rooms.as_ref()?;
-            search.nearest(board, cur, NEAR, |p| open[p] && r.room[p] == k)
-        });
+        // nothing unvisited next to us (or only outside the room): the nearest unvisited
+        // cell (two steps away, or found by a search), or when it is far (the search
+        // settled NEAR cells), the unvisited cell nearest as the crow flies (on the block
+        // index) by a shortest walk
+        let in_room = route_in_room.or_else(|| in_room(search));
         let route = match in_room.or_else(|| two_steps(board, cur, open).map(|r| r.to_vec())) {
             Some(route) => route,
             None => match search.nearest(board, cur, NEAR, |p| open[p]) {
@@ -186,7 +201,9 @@ fn cover(
         for w in route.windows(2) {
             heading = board.dir_between(w[0], w[1]);
             path.push(w[1]);
-            // cells passed on the way count as visited for the rooms
+            // cells passed on the way count as visited for the rooms (the plain walk, as
+            // measured and documented, leaves them open: only the far fallback's way can
+            // pass one, and the descent of its first visits takes care of it)
             if u.rooms.is_some() {
                 u.visit(board, w[1]);
             }
@@ -305,7 +322,8 @@ impl Blocks {
 /// Rooms: the connected parts of the board left when the doors are taken out, a door
 /// being a cell whose free orthogonal neighbours are exactly two opposite ones (a
 /// one-wide passage between two walls), with their unvisited cells counted.
-struct Rooms {
+#[derive(Clone, Debug)]
+pub(crate) struct Rooms {
     /// Room of each position (`u32::MAX`: a door or not a cell).
     room: Vec<u32>,
     /// Unvisited cells left in each room.
@@ -318,7 +336,7 @@ struct Rooms {
 impl Rooms {
     /// The rooms of the board and their order from `start`; `None` if there are fewer
     /// than two, or too many to order (see [`ROOM_WORK`]).
-    fn new(board: &Board, start: usize) -> Option<Rooms> {
+    pub(crate) fn new(board: &Board, start: usize) -> Option<Rooms> {
         let f = &board.free;
         let door = |p: usize| {
             let (n, e, s, w) = (
@@ -440,16 +458,34 @@ fn room_order(board: &Board, room: &[u32], n: usize, start: usize) -> Vec<u32> {
         }
     }
     let d = |a: u32, b: u32| dist[a as usize * n + b as usize] as i64;
-    // the first room: the start's, or the nearest to it
-    let first = if (room[start] as usize) < n {
-        room[start]
-    } else {
-        board
-            .neighbours(start)
-            .map(|q| room[q])
-            .find(|&r| (r as usize) < n)
-            .unwrap_or(0)
-    };
+    // the first room: the start's, or the one nearest to it (fewest steps)
+    let mut first = room[start];
+    if first as usize >= n {
+        let mut seen = vec![false; room.len()];
+        let mut queue = std::collections::VecDeque::from([start]);
+        seen[start] = true;
+        'search: while let Some(p) = queue.pop_front() {
+            for q in board.neighbours(p) {
+                if (room[q] as usize) < n {
+                    first = room[q];
+                    break 'search;
+                }
+                if !std::mem::replace(&mut seen[q], true) {
+                    queue.push_back(q);
+                }
+            }
+        }
+        if first as usize >= n {
+            first = 0;
+        }
+    }
+    short_open_path(d, n, first)
+}
+
+/// An open travelling-salesman path through `n` points from `first` under the distance
+/// `d`: nearest neighbour (ties to the lower index), then 2-opt and Or-opt (chains of
+/// up to three points, either way round) until neither improves it.
+fn short_open_path(d: impl Fn(u32, u32) -> i64, n: usize, first: u32) -> Vec<u32> {
     // nearest neighbour
     let mut order = vec![first];
     let mut used = vec![false; n];
@@ -644,7 +680,7 @@ mod tests {
     }
 
     #[test]
-    fn the_room_order_is_the_shortest_path_through_the_rooms() {
+    fn the_room_order_is_a_short_path_through_the_rooms() {
         // start in the second room: the first room next (two steps away), then back
         // through the second to the third and fourth, rather than the third, fourth and
         // then all the way back to the first
@@ -658,8 +694,19 @@ mod tests {
         assert_eq!(r.order, vec![3, 2, 1, 0]);
     }
 
-    /// With `rooms`, the walk covers every cell, and where the order's rooms are next to
-    /// each other, room by room in that order.
+    /// Four 3 x 3 rooms in a ring, each joined to the next by a one-cell door.
+    const RING: &str = "\
+...#...
+.......
+...#...
+#.###.#
+...#...
+.......
+...#...
+";
+
+    /// With `rooms`, the walk covers every cell and, where the order's rooms are next to
+    /// each other, goes room by room in that order, finishing each before the next.
     #[test]
     fn the_rooms_walk_covers_room_by_room() {
         let knobs = Knobs {
@@ -670,7 +717,7 @@ mod tests {
         let blocks_of = |b: &Board, start: Cell| {
             let rooms = Rooms::new(b, b.pos(start)).unwrap();
             let mut search = Search::new(b.free.len());
-            let w = walk(b, b.pos(start), knobs, &mut search).unwrap();
+            let w = walk(b, b.pos(start), knobs, Some(&rooms), &mut search).unwrap();
             let mut seen = vec![false; b.free.len()];
             let mut blocks: Vec<u32> = Vec::new();
             for &p in &w {
@@ -682,19 +729,31 @@ mod tests {
                 }
             }
             assert!(b.cells().all(|p| seen[p]), "a cell is missed");
-            blocks
+            (blocks, rooms.order)
         };
-        assert_eq!(
-            blocks_of(&board_of(LINE), Cell::new(1, 5)),
-            vec![1, 0, 2, 3]
-        );
+        let (blocks, order) = blocks_of(&board_of(LINE), Cell::new(1, 5));
+        assert_eq!((blocks, order), (vec![1, 0, 2, 3], vec![1, 0, 2, 3]));
+        // the ring from the top-left room: right, down, left (no room twice)
+        let (blocks, order) = blocks_of(&board_of(RING), Cell::new(0, 0));
+        assert_eq!((blocks, order), (vec![0, 1, 3, 2], vec![0, 1, 3, 2]));
+        // generated rooms: every cell, whatever the way between rooms passes through
         for seed in 1..=4 {
             let g = crate::generate::rooms(25, 31, 5, seed);
             let start = crate::generate::start_in_largest_component(&g).unwrap();
             let reach = reachable(&g, start);
             let b = Board::new(&g, &reach, Connectivity::Eight);
-            let rooms = Rooms::new(&b, b.pos(start)).unwrap().left.len();
-            assert!(blocks_of(&b, start).len() >= rooms, "seed {seed}");
+            blocks_of(&b, start);
         }
+    }
+
+    /// The room order's improvement steps: on four points of a line at 0, 2, -4 and 7
+    /// nearest neighbour from 0 goes 2, 7, -4 (18); 2-opt and Or-opt find -4, 2, 7 (15).
+    #[test]
+    fn the_room_order_improves_on_nearest_neighbour() {
+        let x = [0i64, 2, -4, 7];
+        let d = |a: u32, b: u32| (x[a as usize] - x[b as usize]).abs();
+        assert_eq!(short_open_path(d, 4, 0), vec![0, 2, 1, 3]);
+        // from the end of the line, nearest neighbour is already best
+        assert_eq!(short_open_path(d, 4, 3), vec![3, 1, 0, 2]);
     }
 }
