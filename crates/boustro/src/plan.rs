@@ -22,59 +22,7 @@ pub struct PlanOptions {
     pub effort: Effort,
 }
 
-/// How much work the `best` planner spends improving its walk: a budget by kind of
-/// work, never by the clock, so the same input always gives the same walk.
-///
-/// ```
-/// use boustro::Effort;
-/// assert_eq!(Effort::default(), Effort::Normal);
-/// assert_eq!("fast".parse::<Effort>(), Ok(Effort::Fast));
-/// ```
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "lowercase")]
-pub enum Effort {
-    /// Greedy cover walks only, no local search: time about linear in the cells.
-    Fast,
-    /// Local search with a budget that shrinks as maps grow; above 200 000 reachable
-    /// cells the same as [`Effort::Fast`].
-    #[default]
-    Normal,
-    /// The full local search whatever the size of the map (slow on large maps).
-    Thorough,
-}
-
-impl Effort {
-    /// Every effort level, fastest first.
-    pub const ALL: [Effort; 3] = [Effort::Fast, Effort::Normal, Effort::Thorough];
-
-    /// The level's name on the command line and in JSON.
-    pub fn name(self) -> &'static str {
-        match self {
-            Effort::Fast => "fast",
-            Effort::Normal => "normal",
-            Effort::Thorough => "thorough",
-        }
-    }
-}
-
-impl std::fmt::Display for Effort {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Effort {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Effort, String> {
-        Effort::ALL
-            .into_iter()
-            .find(|e| e.name() == s)
-            .ok_or_else(|| format!("unknown effort {s:?} (expected fast, normal or thorough)"))
-    }
-}
+pub use boustro_tour::Effort;
 
 impl Default for PlanOptions {
     fn default() -> Self {

@@ -2,7 +2,7 @@
 //! that enters the branch holding the cell farthest from the start last, and stops
 //! there. Its length, `2 (n - 1) - eccentricity(start)`, is optimal on a tree.
 
-use super::board::Board;
+use crate::board::Board;
 
 /// The optimal walk if the legal-step graph of the board is a tree, else `None`.
 pub(crate) fn walk(board: &Board, start: usize) -> Option<Vec<usize>> {

@@ -14,7 +14,7 @@
 //! doors the plain rule leaves rooms half done and comes back to them; this walk,
 //! after the local descent, is 2-5 % shorter there than the others.
 
-use super::board::{Board, DIAGONAL, STRAIGHT, Search};
+use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 
 /// Tunable knobs of the greedy walk.
 #[derive(Clone, Copy, Debug)]
@@ -738,8 +738,8 @@ mod tests {
         assert_eq!((blocks, order), (vec![0, 1, 3, 2], vec![0, 1, 3, 2]));
         // generated rooms: every cell, whatever the way between rooms passes through
         for seed in 1..=4 {
-            let g = crate::generate::rooms(25, 31, 5, seed);
-            let start = crate::generate::start_in_largest_component(&g).unwrap();
+            let g = boustro::generate::rooms(25, 31, 5, seed);
+            let start = boustro::generate::start_in_largest_component(&g).unwrap();
             let reach = reachable(&g, start);
             let b = Board::new(&g, &reach, Connectivity::Eight);
             blocks_of(&b, start);

@@ -21,7 +21,7 @@
 //! come from a bounded A* and are memoised; everything is deterministic (the memo is
 //! only looked up, never iterated).
 
-use super::board::{Board, DIAGONAL, STRAIGHT, Search};
+use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 use std::collections::{HashMap, VecDeque};
 
 const NONE: u32 = u32::MAX;

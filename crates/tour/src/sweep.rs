@@ -3,7 +3,7 @@
 //! straight lines, so a transition never crosses a wall to reach a segment that is near
 //! only as the crow flies.
 
-use super::board::{Board, Search};
+use crate::board::{Board, Search};
 
 /// The walk: from `start`, repeatedly the nearest (geodesic) end of an unswept row
 /// segment, then the whole segment to its other end.
