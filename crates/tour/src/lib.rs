@@ -255,6 +255,10 @@ pub fn candidates(
         }
         return walks;
     }
+    if tier == Tier::Quick {
+        quick(board, s, opts, &knobs, &mut search, &mut walks);
+        return walks;
+    }
     let rooms = greedy::Rooms::new(board, s);
     let mut rows: Vec<Vec<usize>> = knobs
         .iter()
@@ -424,6 +428,101 @@ pub fn candidates(
     walks
 }
 
+/// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
+/// greedy constructions, the shortest of them improved for length alone (2-opt and
+/// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
+/// counting small maps as [`SMALL`] cells, and up to [`QUICK_FEW_KICKS_UPTO`]
+/// [`QUICK_FEW_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
+/// low-turn descent from that order (turn cost [`DEFAULT_TURN`]) that gives [`choose`]
+/// a walk with fewer turns to prefer when it is nearly as short. One neighbour table
+/// serves both.
+fn quick(
+    board: &Board,
+    s: usize,
+    opts: &TourOptions,
+    knobs: &[greedy::Knobs],
+    search: &mut Search,
+    walks: &mut Vec<Vec<Cell>>,
+) {
+    let n = board.count;
+    let rooms = (n <= QUICK_KICKS_UPTO)
+        .then(|| greedy::Rooms::new(board, s))
+        .flatten();
+    let mut built: Vec<Vec<usize>> = knobs[..2]
+        .iter()
+        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
+        .collect();
+    if rooms.is_some() {
+        built.extend(
+            knobs[3..]
+                .iter()
+                .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
+        );
+    }
+    let closed = opts.return_home;
+    let base = tsp::Params {
+        window: QUICK_WINDOW,
+        ..tsp::Params::default()
+    };
+    let mut m = tsp::Metric::new(board, &base);
+    let mut pool: Vec<(i64, Vec<u32>)> = built
+        .iter()
+        .map(|w| {
+            let mut ids: Vec<u32> = first_visits(board, w).iter().map(|&p| m.id_of(p)).collect();
+            if closed && let Some(&home) = ids.first() {
+                ids.push(home);
+            }
+            (tsp::objective(&mut m, &ids, 0), ids)
+        })
+        .collect();
+    for w in built {
+        walks.push(finish(board, w, s, opts, search, false));
+    }
+    // the shortest construction (ties to the earlier)
+    let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
+        return;
+    };
+    let (_, mut ids) = pool.swap_remove(k);
+    let small = n <= QUICK_KICKS_UPTO;
+    let kicks = if small {
+        kicks_for(n, QUICK_KICKS)
+    } else if n <= QUICK_FEW_KICKS_UPTO {
+        (n as f64 * QUICK_FEW_KICKS) as usize
+    } else {
+        0
+    };
+    tsp::improve(&mut m, &mut ids, closed, &base, kicks);
+    walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+    if small {
+        let low = tsp::Params {
+            turn: DEFAULT_TURN,
+            turn_links: true,
+            ..base
+        };
+        tsp::improve(&mut m, &mut ids, closed, &low, 0);
+        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+    }
+}
+
+/// Reachable cells up to which [`quick`] kicks and adds the low-turn descent.
+const QUICK_KICKS_UPTO: usize = 20_000;
+
+/// Kicks a cell in [`quick`].
+const QUICK_KICKS: f64 = 0.5;
+
+/// Reachable cells up to which [`quick`] still kicks, [`QUICK_FEW_KICKS`] a cell.
+const QUICK_FEW_KICKS_UPTO: usize = 200_000;
+
+/// Kicks a cell in [`quick`] above [`QUICK_KICKS_UPTO`] cells.
+const QUICK_FEW_KICKS: f64 = 0.1;
+
+/// Longest stretch of the order a move of [`quick`] reverses or shifts.
+const QUICK_WINDOW: usize = 1000;
+
+/// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the
+/// neighbour table takes about 300 bytes a cell).
+const QUICK_UPTO: usize = 1_000_000;
+
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last. The lowest-turn order's steps below 20 find walks with
 /// fewer turns than the paper's close to the shortest where the other steps have none
@@ -502,6 +601,8 @@ const LARGE: usize = 200_000;
 enum Tier {
     /// Greedy walks only.
     Fast,
+    /// The default budget ([`quick`]).
+    Quick,
     /// Two turn costs, a twentieth of the kicks, one descent per turn cost.
     Medium,
     /// Everything.
@@ -512,9 +613,10 @@ impl Tier {
     fn of(effort: Effort, count: usize) -> Tier {
         match effort {
             Effort::Fast => Tier::Fast,
-            Effort::Normal if count > LARGE => Tier::Fast,
-            Effort::Normal if count > MEDIUM => Tier::Medium,
-            Effort::Normal | Effort::Thorough => Tier::Full,
+            Effort::Normal if count > QUICK_UPTO => Tier::Fast,
+            Effort::Normal => Tier::Quick,
+            Effort::Thorough if count > MEDIUM => Tier::Medium,
+            Effort::Thorough => Tier::Full,
         }
     }
 }

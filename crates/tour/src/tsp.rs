@@ -200,6 +200,21 @@ impl<'b> Metric<'b> {
         &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize]
     }
 
+    /// A lower bound on [`Metric::d`] from the cells' rows and columns alone (octile, or
+    /// Manhattan when four-connected).
+    #[inline]
+    pub fn lower(&self, a: u32, b: u32) -> u32 {
+        let (ra, ca) = self.rc[a as usize];
+        let (rb, cb) = self.rc[b as usize];
+        let (dr, dc) = (ra.abs_diff(rb), ca.abs_diff(cb));
+        let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
+        if self.board.ndirs == 8 {
+            (hi - lo) * STRAIGHT + lo * DIAGONAL
+        } else {
+            (hi + lo) * STRAIGHT
+        }
+    }
+
     /// The exact geodesic distance in step-cost units (for links of the current order).
     #[inline]
     pub fn d(&mut self, a: u32, b: u32) -> u32 {
@@ -339,7 +354,8 @@ pub(crate) fn improve(
             (s, s.saturating_sub(2 + (next() as usize) % 24))
         };
         let e = s + len - 1;
-        if s == 0 || e > last || k > last || (k + 1 >= s && k <= e) {
+        if s == 0 || e > last || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > params.window
+        {
             continue;
         }
         let mv = Move::Chain {
@@ -606,7 +622,7 @@ impl Tour<'_> {
     }
 
     /// The change of the summed link lengths alone (turns ignored) for a move.
-    fn link_delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+    fn link_delta(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
         let n = self.n();
         let l = |m: &mut Metric<'_>, a: usize, b: usize, new: bool| -> i64 {
             if b >= n {
@@ -617,20 +633,35 @@ impl Tour<'_> {
                 m.d(self.seq[a], self.seq[b]) as i64
             }
         };
-        match mv {
-            Move::Reverse(p, q) => {
-                let old = l(m, p - 1, p, false) + l(m, q, q + 1, false);
-                let new = l(m, p - 1, q, true) + l(m, p, q + 1, true);
-                new - old
+        let lower = |m: &Metric<'_>, a: usize, b: usize| -> i64 {
+            if b >= n {
+                0
+            } else {
+                m.lower(self.seq[a], self.seq[b]) as i64
             }
+        };
+        let (old, new) = match mv {
+            Move::Reverse(p, q) => (
+                [(p - 1, p), (q, q + 1), (0, n)],
+                [(p - 1, q), (p, q + 1), (0, n)],
+            ),
             Move::Chain { s, len, k, rev } => {
                 let e = s + len - 1;
                 let (x, y) = if rev { (e, s) } else { (s, e) };
-                let old = l(m, s - 1, s, false) + l(m, e, e + 1, false) + l(m, k, k + 1, false);
-                let new = l(m, s - 1, e + 1, true) + l(m, k, x, true) + l(m, y, k + 1, true);
-                new - old
+                (
+                    [(s - 1, s), (e, e + 1), (k, k + 1)],
+                    [(s - 1, e + 1), (k, x), (y, k + 1)],
+                )
             }
+        };
+        let old: i64 = old.iter().map(|&(a, b)| l(m, a, b, false)).sum();
+        // the new links' straight-line lower bounds first: a move they already rule out
+        // needs no distance search
+        let floor: i64 = new.iter().map(|&(a, b)| lower(m, a, b)).sum::<i64>() - old;
+        if floor >= bound {
+            return floor;
         }
+        new.iter().map(|&(a, b)| l(m, a, b, true)).sum::<i64>() - old
     }
 
     /// `objective after - objective before` for a move.
@@ -893,7 +924,7 @@ impl Tour<'_> {
         let slack = 6 * self.params.turn as i64;
         let turn = self.params.turn as i64;
         let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
-            let ld = t.link_delta(m, mv);
+            let ld = t.link_delta(m, mv, slack);
             if ld >= slack {
                 return None;
             }
