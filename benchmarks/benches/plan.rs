@@ -1,5 +1,6 @@
-//! Planning time: the paper maps H1-H3 and a 1000 x 1000 map with 20 % random obstacles,
-//! for the paper planner and the best planner (at its default and its fast effort).
+//! Planning time: the paper maps H1-H3, and 250 x 250 and 1000 x 1000 maps with 20 %
+//! random obstacles, for the paper planner and the best planner (at its default and its
+//! fast effort).
 
 use boustro::grid::io::{ReadOptions, read_map};
 use boustro::{Effort, PlanOptions, default_start};
@@ -32,16 +33,18 @@ fn bench(c: &mut Criterion) {
         }
     }
     group.finish();
-    let grid = random_map(1000, 20, 1);
-    let start = default_start(&grid).expect("free cell");
-    let mut group = c.benchmark_group("plan-1000x1000-random20");
-    group.sample_size(10);
-    for (label, p, opts) in &planners {
-        group.bench_function(*label, |b| {
-            b.iter(|| black_box(boustro::plan(&grid, start, p, opts).ok()))
-        });
+    for side in [250, 1000] {
+        let grid = random_map(side, 20, 1);
+        let start = default_start(&grid).expect("free cell");
+        let mut group = c.benchmark_group(format!("plan-{side}x{side}-random20"));
+        group.sample_size(10);
+        for (label, p, opts) in &planners {
+            group.bench_function(*label, |b| {
+                b.iter(|| black_box(boustro::plan(&grid, start, p, opts).ok()))
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(benches, bench);

@@ -31,7 +31,7 @@ pub const SIDES: [u32; 5] = [50, 250, 500, 1000, 2000];
 pub const SHARED: &str = "movingai/maze512-32-9.map";
 /// The planners measured: a planner name, with `:EFFORT` for another budget than the
 /// default.
-pub const PLANNERS: [&str; 3] = ["paper", "best", "best:fast"];
+pub const PLANNERS: [&str; 4] = ["paper", "best", "best:fast", "best:thorough"];
 
 /// A planner spec of [`PLANNERS`] as planner name and options.
 pub fn planner_options(spec: &str) -> Result<(&str, PlanOptions)> {
@@ -418,10 +418,11 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
         if planner == "best" {
             let _ = writeln!(
                 d,
-                "Its default effort (`normal`) sets the budget by the map's size: the full \
-                 local search up to 20 000 reachable cells, a reduced one up to 200 000, none \
-                 beyond (then it is `--effort fast`), so its time drops from 500x500 to \
-                 1000x1000.\n"
+                "Its default effort (`normal`) sets the budget by the map's size: the shortest \
+                 greedy walk improved for length by 2-opt and Or-opt with half a kick a cell \
+                 and a low-turn descent up to 20 000 reachable cells, with a tenth of a kick a \
+                 cell up to 200 000, by the descent alone up to 1 000 000, and greedy walks \
+                 only beyond (then it is `--effort fast`).\n"
             );
         }
         let _ = writeln!(

@@ -58,8 +58,8 @@ pub use boustro_sequence as sequence;
 pub use boustro_grid::path::{CoveragePath, Leg, LegKind, TransitionKind};
 pub use boustro_grid::{Cell, Connectivity, Grid};
 pub use plan::{
-    Effort, Plan, PlanError, PlanOptions, Planner, StageTimings, TransitionRecord, default_start,
-    plan,
+    Effort, LegSummary, Plan, PlanError, PlanOptions, Planner, StageTimings, TransitionRecord,
+    default_start, plan, plan_default,
 };
-pub use planners::{planner, planners};
+pub use planners::{DEFAULT_PLANNER, planner, planners};
 pub use walk::{TransitionPolicy, build_walk};

@@ -100,7 +100,9 @@ pub struct Plan {
     pub path: CoveragePath,
     /// The row segments of the map (all of them, reachable or not).
     pub segments: Segments,
-    /// The order the segments were swept in (only reachable ones).
+    /// The order the segments were swept in (only reachable ones), for the planners
+    /// that sweep the paper's row segments; empty for `best`, whose walk is a sequence
+    /// of cover runs and shortest-path transitions (its legs).
     pub order: Order,
     /// Free cells the start cannot reach, row-major.
     pub unreachable: Vec<Cell>,
@@ -179,6 +181,69 @@ pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<
             .join(", "),
     })?;
     p.plan(grid, start, opts)
+}
+
+/// Plan with the default planner, [`crate::DEFAULT_PLANNER`] (`best`).
+///
+/// ```
+/// use boustro::{Grid, PlanOptions, default_start, plan_default};
+/// let grid = Grid::from_ascii("....\n.##.\n....").unwrap();
+/// let p = plan_default(&grid, default_start(&grid).unwrap(), &PlanOptions::default()).unwrap();
+/// assert_eq!(p.planner, "best");
+/// assert!(boustro::metrics::validate(&grid, &p.path, p.length()).is_valid());
+/// ```
+pub fn plan_default(grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
+    plan(grid, start, crate::DEFAULT_PLANNER, opts)
+}
+
+/// The legs of a plan in a few numbers, for summaries: what a planner did, whatever it
+/// is.
+///
+/// ```
+/// use boustro::{Grid, PlanOptions, plan_default, LegSummary};
+/// let grid = Grid::from_ascii("...\n#.#\n...").unwrap();
+/// let p = plan_default(&grid, boustro::Cell::new(0, 0), &PlanOptions::default()).unwrap();
+/// let legs = LegSummary::of(&p);
+/// assert_eq!(legs.cover_cells + 1, grid.free_count()); // every cell but the start
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegSummary {
+    /// Sweep legs (runs of steps into new cells).
+    pub cover_runs: usize,
+    /// Cells first entered by those runs.
+    pub cover_cells: usize,
+    /// Their walked length.
+    pub cover_length: f64,
+    /// Transition legs (runs of steps over covered cells).
+    pub transitions: usize,
+    /// Their walked length.
+    pub transition_length: f64,
+}
+
+impl LegSummary {
+    /// Count the legs of `plan`.
+    pub fn of(plan: &Plan) -> LegSummary {
+        let mut s = LegSummary::default();
+        for leg in &plan.path.legs {
+            let cells = plan.path.leg_cells(leg);
+            let length: f64 = cells
+                .windows(2)
+                .map(|w| w[0].euclidean(w[1]))
+                .fold(0.0, |a, b| a + b);
+            match leg.kind {
+                LegKind::Sweep { .. } => {
+                    s.cover_runs += 1;
+                    s.cover_cells += cells.len().saturating_sub(1);
+                    s.cover_length += length;
+                }
+                LegKind::Transition { .. } => {
+                    s.transitions += 1;
+                    s.transition_length += length;
+                }
+            }
+        }
+        s
+    }
 }
 
 /// Check a start cell for planning.

@@ -58,7 +58,14 @@ fn check_all(name: &str, grid: &Grid, start: Cell, conn: Connectivity) {
             v.summary()
         );
         assert_eq!(r.covered_cells, r.reachable_cells);
-        assert_eq!(r.cells, plan.order.visits.len());
+        if p.name() == "best" {
+            // best sweeps no segments: its walk is cover runs and transitions (legs)
+            assert!(plan.order.visits.is_empty());
+            let legs = boustro::LegSummary::of(&plan);
+            assert_eq!(legs.cover_cells + 1, r.reachable_cells);
+        } else {
+            assert_eq!(r.cells, plan.order.visits.len());
+        }
         let straight = plan
             .transitions()
             .iter()

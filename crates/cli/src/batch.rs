@@ -23,7 +23,7 @@ pub struct BatchArgs {
     #[arg(required = true)]
     pub maps: Vec<PathBuf>,
     /// Planner (see `boustro planners`).
-    #[arg(long, default_value = "paper")]
+    #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
     pub planner: String,
     /// For `--planner best`: `fast`, `normal` or `thorough` (as for `plan`).
     #[arg(long, default_value = "normal", value_parser = crate::parse_effort)]

@@ -113,8 +113,9 @@ struct PlanArgs {
     /// lower-left corner; for ROS and image maps, within the largest free area).
     #[arg(long, value_parser = parse_cell)]
     start: Option<Cell>,
-    /// Planner (see `boustro planners`).
-    #[arg(long, default_value = "paper")]
+    /// Planner (see `boustro planners`): `best` walks shortest; `paper` is the paper's
+    /// method.
+    #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
     planner: String,
     /// Neighbourhood: 8 (diagonals without corner cutting) or 4.
     #[arg(long, value_enum, default_value = "8")]
@@ -130,9 +131,11 @@ struct PlanArgs {
     /// at most 5 % longer.
     #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_turn_weight)]
     turn_weight: f64,
-    /// For `--planner best`: work spent improving the walk. `fast`: greedy walks only
-    /// (about linear time); `normal`: local search, less of it as maps grow, none above
-    /// 200 000 cells; `thorough`: the full local search at any size (slow on big maps).
+    /// For `--planner best`: work spent improving the walk, by work done, never by the
+    /// clock. `fast`: greedy walks only (about linear time); `normal`: a length descent
+    /// (2-opt, Or-opt) with kicks up to 200 000 cells and a low-turn descent up to 20 000,
+    /// greedy walks only above 1 000 000 cells; `thorough`: the full search (several
+    /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     effort: Effort,
     /// Write the plan as JSON (one map only).
@@ -427,28 +430,45 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
         "planner     {} ({}-connected), start {}",
         plan.planner, plan.path.connectivity, plan.path.start
     );
-    println!(
-        "segments    {} ({} swept, {} unreachable)",
-        plan.segments.len(),
-        m.cells,
-        plan.unreachable_segments.len()
-    );
+    // planners that sweep the paper's segments report them and their transitions;
+    // the others (best) their legs: cover runs and shortest-path transitions
+    let sweeps_segments = !plan.order.visits.is_empty();
+    if sweeps_segments {
+        println!(
+            "segments    {} ({} swept, {} unreachable)",
+            plan.segments.len(),
+            m.cells,
+            plan.unreachable_segments.len()
+        );
+    }
     println!(
         "length      {:.3} over {} steps; lower bound {} (length / lower bound {:.3})",
         m.total_path, m.steps, m.lower_bound, m.length_over_lower_bound
     );
     let t = m.transitions;
-    println!(
-        "transitions {} adjacent, {} direct, {} A*{}",
-        t.adjacent,
-        t.direct,
-        t.astar,
-        if t.straight > 0 {
-            format!(", {} straight", t.straight)
-        } else {
-            String::new()
-        }
-    );
+    if sweeps_segments {
+        println!(
+            "transitions {} adjacent, {} direct, {} A*{}",
+            t.adjacent,
+            t.direct,
+            t.astar,
+            if t.straight > 0 {
+                format!(", {} straight", t.straight)
+            } else {
+                String::new()
+            }
+        );
+    } else {
+        let legs = boustro::LegSummary::of(plan);
+        println!(
+            "legs        {} cover runs ({} new cells, length {:.3}), {} shortest-path transitions (length {:.3})",
+            legs.cover_runs,
+            legs.cover_cells,
+            legs.cover_length,
+            legs.transitions,
+            legs.transition_length
+        );
+    }
     println!(
         "coverage    {:.2} % of {} reachable free cells; {} revisits, {} turns",
         m.coverage_pct, m.reachable_cells, m.revisits, m.turns

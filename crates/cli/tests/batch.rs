@@ -60,7 +60,8 @@ fn batch_writes_one_json_per_map_in_input_order_whatever_the_jobs() {
             .collect();
         for d in &docs {
             let v: serde_json::Value = serde_json::from_str(d).unwrap();
-            assert_eq!(v["planner"], "paper");
+            // best is the default planner
+            assert_eq!(v["planner"], "best");
         }
         tables.push(table);
         jsons.push(docs);

@@ -30,7 +30,8 @@ fn assert_error(o: &Output, needle: &str) {
 
 #[test]
 fn plan_prints_a_summary() {
-    let o = boustro(&["plan", "maps/h2.map"]);
+    // the paper's method: its segments and transitions
+    let o = boustro(&["plan", "maps/h2.map", "--planner", "paper"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
@@ -38,6 +39,21 @@ fn plan_prints_a_summary() {
         "{out}"
     );
     assert!(out.contains("segments    27"), "{out}");
+    assert!(out.contains("transitions "), "{out}");
+    assert!(out.contains("validator   valid: 189 of 189"), "{out}");
+    // the default, best: its legs instead of the paper's segments
+    let o = boustro(&["plan", "maps/h2.map"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("planner     best (8-connected), start 14,0"),
+        "{out}"
+    );
+    for paper_line in ["segments ", "transitions "] {
+        assert!(!out.lines().any(|l| l.starts_with(paper_line)), "{out}");
+    }
+    // every cell but the start is first entered by a cover run
+    assert!(out.contains(" cover runs (188 new cells, length "), "{out}");
     assert!(out.contains("validator   valid: 189 of 189"), "{out}");
 }
 
@@ -373,9 +389,11 @@ fn effort_chooses_the_budget_of_best() {
             .unwrap();
         (length, turns)
     };
-    let paper = run(&[]);
+    let paper = run(&["--planner", "paper"]);
     let fast = run(&["--planner", "best", "--effort", "fast"]);
     let normal = run(&["--planner", "best", "--effort", "normal"]);
+    // best at its default effort is the default planner
+    assert_eq!(run(&[]), normal);
     assert!(
         fast.0 <= paper.0 && normal.0 <= paper.0,
         "{paper:?} {fast:?} {normal:?}"

@@ -60,11 +60,14 @@ use boustro_grid::{Cell, Connectivity, Grid};
 pub enum Effort {
     /// Greedy cover walks only, no local search: time about linear in the cells.
     Fast,
-    /// Local search with a budget that shrinks as maps grow; above 200 000 reachable
-    /// cells the same as [`Effort::Fast`].
+    /// The default: the shortest greedy walk improved for length by 2-opt and Or-opt
+    /// (with kicks up to 200 000 reachable cells) and, up to 20 000, a low-turn variant;
+    /// above 1 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
     #[default]
     Normal,
-    /// The full local search whatever the size of the map (slow on large maps).
+    /// The full search (every construction, row and column sweeps, three turn costs and
+    /// continuations between them, many kicks) whatever the size of the map: the
+    /// shortest walks on small maps, slow on large ones.
     Thorough,
 }
 
@@ -288,21 +291,9 @@ pub fn candidates(
     let closed = opts.return_home;
     let mut m_rows = tsp::Metric::new(board, &base);
     let mut m_cols = tsp::Metric::new(&t_board, &base);
-    // budget by size, the same for every map of the size: medium maps get two variants,
-    // a twentieth of the kicks and a descent of the best construction only
-    let variants = if tier == Tier::Medium {
-        &variants[..2]
-    } else {
-        &variants[..]
-    };
     // the length variant's order, for the continuation below
     let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
-    for &(turn, turn_links, per_cell, descend_all) in variants {
-        let (per_cell, descend_all) = if tier == Tier::Medium {
-            (per_cell / 20.0, false)
-        } else {
-            (per_cell, descend_all)
-        };
+    for &(turn, turn_links, per_cell, descend_all) in &variants {
         let params = tsp::Params {
             turn,
             turn_links,
@@ -344,14 +335,8 @@ pub fn candidates(
     }
     // continuations: from the shortest order up to fewer turns and from the low-turn
     // order down to shorter walks, a little at a time, each step from the last, to fill
-    // in walks between the variants (full budget only: on medium maps these turn-cost
-    // descents took 4x the time for a walk 2 % shorter)
-    let continuation = if tier == Tier::Full {
-        CONTINUATION
-    } else {
-        &[]
-    };
-    for &(from, steps) in continuation {
+    // in walks between the variants
+    for &(from, steps) in CONTINUATION {
         let Some((flip, ids)) = finals.get(from) else {
             continue;
         };
@@ -593,7 +578,8 @@ fn finish(
         .collect()
 }
 
-/// Reachable cells above which [`Effort::Normal`] does no local search.
+/// Reachable cells above which [`Effort::Fast`] keeps one greedy walk (the one without
+/// the cut test: faster, and shorter on open and random maps).
 const LARGE: usize = 200_000;
 
 /// The budget of a run, from the user's effort and the size of the map.
@@ -603,8 +589,6 @@ enum Tier {
     Fast,
     /// The default budget ([`quick`]).
     Quick,
-    /// Two turn costs, a twentieth of the kicks, one descent per turn cost.
-    Medium,
     /// Everything.
     Full,
 }
@@ -615,7 +599,6 @@ impl Tier {
             Effort::Fast => Tier::Fast,
             Effort::Normal if count > QUICK_UPTO => Tier::Fast,
             Effort::Normal => Tier::Quick,
-            Effort::Thorough if count > MEDIUM => Tier::Medium,
             Effort::Thorough => Tier::Full,
         }
     }
@@ -624,9 +607,6 @@ impl Tier {
 /// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
 /// walk with fewer turns than the paper's may be and still be preferred.
 const TURN_SLACK: f64 = 0.05;
-
-/// Reachable cells above which the search is cut down (see `candidates`).
-const MEDIUM: usize = 20_000;
 
 /// Pick the walk to return. With a reference, only walks no longer than it are eligible
 /// (the caller adds the reference walk itself to the candidates). With `turn_weight` 0,

@@ -11,7 +11,7 @@ use boustro_decompose::Segments;
 use boustro_grid::components::reachable;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Grid};
-use boustro_sequence::{Direction, Order, Visit};
+use boustro_sequence::Order;
 use boustro_tour::{Reference, TourOptions, candidates, choose, score};
 use std::time::Instant;
 
@@ -56,7 +56,9 @@ impl Planner for Best {
 
         let t2 = Instant::now();
         let path = to_path(grid, &segments, start, &cells, opts);
-        let order = order_of(&path);
+        // no sweep order: the walk is a sequence of cover runs and shortest-path
+        // transitions, which its legs record
+        let order = Order::default();
         let transitions = t2.elapsed();
 
         Ok(Plan {
@@ -157,29 +159,4 @@ fn to_path(
         i = j;
     }
     path
-}
-
-/// The visiting order of a path: one visit per sweep leg, with the row segment the
-/// leg is labelled with, normal when the leg ends no further left than it starts.
-fn order_of(path: &CoveragePath) -> Order {
-    let visits = path
-        .legs
-        .iter()
-        .filter_map(|leg| match leg.kind {
-            LegKind::Sweep { segment } => {
-                let cells = path.leg_cells(leg);
-                let (a, b) = (cells[0], cells[cells.len() - 1]);
-                Some(Visit {
-                    segment,
-                    direction: if b.col >= a.col {
-                        Direction::Normal
-                    } else {
-                        Direction::Reverse
-                    },
-                })
-            }
-            LegKind::Transition { .. } => None,
-        })
-        .collect();
-    Order { visits }
 }

@@ -29,6 +29,16 @@ static PLANNERS: [&dyn Planner; 6] = [
     &Best,
 ];
 
+/// The planner that `boustro plan`, `boustro batch` and [`crate::plan_default`] use
+/// when none is named: `best`, the shortest walks (the paper's method stays available as
+/// `paper`, and `cargo xtask reproduce-paper` reports it).
+///
+/// ```
+/// assert_eq!(boustro::DEFAULT_PLANNER, "best");
+/// assert!(boustro::planner(boustro::DEFAULT_PLANNER).is_some());
+/// ```
+pub const DEFAULT_PLANNER: &str = "best";
+
 /// Every planner, in the order tables list them.
 pub fn planners() -> &'static [&'static dyn Planner] {
     &PLANNERS
