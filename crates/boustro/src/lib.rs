@@ -54,6 +54,7 @@ pub use boustro_grid as grid;
 pub use boustro_io as robot;
 pub use boustro_metrics as metrics;
 pub use boustro_sequence as sequence;
+pub use boustro_tour as tour;
 
 pub use boustro_grid::path::{CoveragePath, Leg, LegKind, TransitionKind};
 pub use boustro_grid::{Cell, Connectivity, Grid};
