@@ -306,11 +306,7 @@ pub fn candidates(
             let m = if flip { &mut m_cols } else { &mut m_rows };
             let b = if flip { &t_board } else { board };
             for w in walks_of.iter() {
-                let mut ids: Vec<u32> = first_visits(b, w).iter().map(|&p| m.id_of(p)).collect();
-                // with the return home, a closed tour: the start again at the end
-                if closed && let Some(&home) = ids.first() {
-                    ids.push(home);
-                }
+                let mut ids = order_of(b, m, w, closed);
                 if descend_all {
                     tsp::improve(m, &mut ids, closed, &params, 0);
                 }
@@ -453,10 +449,7 @@ fn quick(
     let mut pool: Vec<(i64, Vec<u32>)> = built
         .iter()
         .map(|w| {
-            let mut ids: Vec<u32> = first_visits(board, w).iter().map(|&p| m.id_of(p)).collect();
-            if closed && let Some(&home) = ids.first() {
-                ids.push(home);
-            }
+            let ids = order_of(board, &m, w, closed);
             (tsp::objective(&mut m, &ids, 0), ids)
         })
         .collect();
@@ -656,6 +649,19 @@ pub fn choose(
         return Vec::new();
     }
     scored.swap_remove(best).2
+}
+
+/// The first-visit order of a walk as cell ids of `m`; with `closed`, a closed tour (the
+/// start again at the end), so that the local search sees the way back.
+fn order_of(board: &Board, m: &tsp::Metric<'_>, walk: &[usize], closed: bool) -> Vec<u32> {
+    let mut ids: Vec<u32> = first_visits(board, walk)
+        .iter()
+        .map(|&p| m.id_of(p))
+        .collect();
+    if closed && let Some(&home) = ids.first() {
+        ids.push(home);
+    }
+    ids
 }
 
 /// The positions of a walk in the order it first enters them.
