@@ -134,7 +134,7 @@ struct PlanArgs {
     /// For `--planner best`: work spent improving the walk, by work done, never by the
     /// clock. `fast`: greedy walks only (about linear time); `normal`: a length descent
     /// (2-opt, Or-opt) with kicks up to 200 000 cells and a low-turn descent up to 20 000,
-    /// greedy walks only above 1 000 000 cells; `thorough`: the full search (several
+    /// greedy walks only above 8 000 000 cells; `thorough`: the full search (several
     /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     effort: Effort,

@@ -62,7 +62,7 @@ pub enum Effort {
     Fast,
     /// The default: the shortest greedy walk improved for length by 2-opt and Or-opt
     /// (with kicks up to 200 000 reachable cells) and, up to 20 000, a low-turn variant;
-    /// above 1 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
+    /// above 8 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
     #[default]
     Normal,
     /// The full search (every construction, row and column sweeps, three turn costs and
@@ -498,8 +498,8 @@ const QUICK_FEW_KICKS: f64 = 0.1;
 const QUICK_WINDOW: usize = 1000;
 
 /// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the
-/// neighbour table takes about 300 bytes a cell).
-const QUICK_UPTO: usize = 1_000_000;
+/// neighbour table takes about 100 bytes a cell: 300 MB at 3 million cells).
+const QUICK_UPTO: usize = 8_000_000;
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last. The lowest-turn order's steps below 20 find walks with

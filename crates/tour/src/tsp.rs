@@ -59,16 +59,19 @@ impl Default for Params {
     }
 }
 
-/// Cells with compact ids and their neighbour lists with exact distances.
+/// Cells with compact ids and the exact distances to the cells around each (from which
+/// the neighbour lists are read: about 70 bytes a cell in all).
 pub(crate) struct Metric<'b> {
     board: &'b Board,
     /// Board position of each id.
     pos: Vec<u32>,
     /// Id of each board position (`NONE` if not a reachable cell).
     id: Vec<u32>,
+    /// Where the neighbour list of each id starts in `list` (one more entry at the end).
     start: Vec<u32>,
-    /// `(id, distance)` sorted by distance, then id.
-    list: Vec<(u32, u32)>,
+    /// The neighbour lists: box indices (into the id's `table` row) of the cells within
+    /// the radius, nearest first, ties by position (which is id order).
+    list: Vec<u8>,
     /// Row and column of each id.
     rc: Vec<(i32, i32)>,
     /// Exact distances to the cells of the `(2 BOX + 1)^2` box around each id (`u8::MAX`:
@@ -79,6 +82,71 @@ pub(crate) struct Metric<'b> {
     search: Search,
     limit: usize,
 }
+
+/// The exact distances from `p` to the cells of its box (`row`, `SIDE * SIDE` entries,
+/// `u8::MAX` where farther than [`TABLE_RADIUS`]). A walk of cost at most
+/// `TABLE_RADIUS` has at most four steps (five cost at least 145), and one that leaves
+/// the box cannot come back into it within four, so relaxing legal steps four times
+/// inside the box is exact.
+fn box_distances(board: &Board, p: usize, row: &mut [u8]) {
+    let w = board.w as isize;
+    let center = (BOX * SIDE + BOX) as usize;
+    row[center] = 0;
+    // frontier: box indices whose distance changed in the last round
+    let mut frontier = [0u8; (SIDE * SIDE) as usize];
+    let mut next = [0u8; (SIDE * SIDE) as usize];
+    let mut in_next = [false; (SIDE * SIDE) as usize];
+    frontier[0] = center as u8;
+    let mut nf = 1;
+    for _ in 0..4 {
+        let mut nn = 0;
+        for &b in &frontier[..nf] {
+            let (br, bc) = (b as i32 / SIDE - BOX, b as i32 % SIDE - BOX);
+            let q = (p as isize + br as isize * w + bc as isize) as usize;
+            let base = row[b as usize] as u32;
+            let mut moves = board.moves[q];
+            while moves != 0 {
+                let dir = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                let (dr, dc) = STEPS[dir];
+                let (rr, rcol) = (br + dr, bc + dc);
+                if rr.abs() > BOX || rcol.abs() > BOX {
+                    continue;
+                }
+                let nd = base + if dir < 4 { STRAIGHT } else { DIAGONAL };
+                let r = ((rr + BOX) * SIDE + rcol + BOX) as usize;
+                if nd <= TABLE_RADIUS && nd < row[r] as u32 {
+                    row[r] = nd as u8;
+                    if !in_next[r] {
+                        in_next[r] = true;
+                        next[nn] = r as u8;
+                        nn += 1;
+                    }
+                }
+            }
+        }
+        for &r in &next[..nn] {
+            in_next[r as usize] = false;
+        }
+        frontier[..nn].copy_from_slice(&next[..nn]);
+        nf = nn;
+        if nf == 0 {
+            break;
+        }
+    }
+}
+
+/// `(row, column)` offsets of the directions N, E, S, W, NE, SE, SW, NW.
+const STEPS: [(i32, i32); 8] = [
+    (-1, 0),
+    (0, 1),
+    (1, 0),
+    (0, -1),
+    (-1, 1),
+    (1, 1),
+    (1, -1),
+    (-1, -1),
+];
 
 /// Half the side of the distance box kept per cell.
 const BOX: i32 = 3;
@@ -114,59 +182,24 @@ impl<'b> Metric<'b> {
             id[p] = pos.len() as u32;
             pos.push(p as u32);
         }
-        // bounded Dijkstra from every cell
-        let mut dist = vec![FAR; board.free.len()];
-        let mut touched: Vec<usize> = Vec::new();
-        let mut heap = std::collections::BinaryHeap::new();
-        let mut start = Vec::with_capacity(pos.len() + 1);
-        let mut list = Vec::with_capacity(pos.len() * 24);
         let rc: Vec<(i32, i32)> = pos
             .iter()
             .map(|&p| ((p as usize / board.w) as i32, (p as usize % board.w) as i32))
             .collect();
-        let mut table = vec![u8::MAX; pos.len() * (SIDE * SIDE) as usize];
-        let bound = params.radius.max(TABLE_RADIUS);
-        for (a, &p) in pos.iter().enumerate() {
-            let p = p as usize;
-            let (pr, pc) = rc[a];
+        let cells = (SIDE * SIDE) as usize;
+        let mut table = vec![u8::MAX; pos.len() * cells];
+        let radius = params.radius.min(TABLE_RADIUS);
+        let mut start = Vec::with_capacity(pos.len() + 1);
+        let mut list = Vec::with_capacity(pos.len() * 24);
+        for (&p, row) in pos.iter().zip(table.chunks_exact_mut(cells)) {
+            box_distances(board, p as usize, row);
             start.push(list.len() as u32);
-            dist[p] = 0;
-            touched.push(p);
-            heap.push(std::cmp::Reverse((0u32, p as u32)));
             let first = list.len();
-            while let Some(std::cmp::Reverse((d, q))) = heap.pop() {
-                let q = q as usize;
-                if d > dist[q] {
-                    continue;
-                }
-                let (qr, qc) = rc[id[q] as usize];
-                let (dr, dc) = (qr - pr, qc - pc);
-                if dr.abs() <= BOX && dc.abs() <= BOX && d <= TABLE_RADIUS {
-                    table[a * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize] =
-                        d as u8;
-                }
-                if q != p && d <= params.radius {
-                    list.push((id[q], d));
-                }
-                let mut moves = board.moves[q];
-                while moves != 0 {
-                    let dir = moves.trailing_zeros() as usize;
-                    moves &= moves - 1;
-                    let r = board.step(q, dir);
-                    let nd = d + if dir < 4 { STRAIGHT } else { DIAGONAL };
-                    if nd <= bound && nd < dist[r] {
-                        if dist[r] == FAR {
-                            touched.push(r);
-                        }
-                        dist[r] = nd;
-                        heap.push(std::cmp::Reverse((nd, r as u32)));
-                    }
-                }
-            }
-            list[first..].sort_unstable_by_key(|&(i, d)| (d, i));
-            for t in touched.drain(..) {
-                dist[t] = FAR;
-            }
+            list.extend(
+                (0..cells as u8)
+                    .filter(|&b| row[b as usize] > 0 && row[b as usize] as u32 <= radius),
+            );
+            list[first..].sort_unstable_by_key(|&b| (row[b as usize], b));
         }
         start.push(list.len() as u32);
         Metric {
@@ -196,8 +229,61 @@ impl<'b> Metric<'b> {
         self.pos[i as usize] as usize
     }
 
-    pub fn neighbours(&self, a: u32) -> &[(u32, u32)] {
-        &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize]
+    /// The cells within the neighbour-list radius of `a` (not `a`), as `(id, distance)`
+    /// nearest first, ties by id.
+    pub fn neighbours(&self, a: u32) -> Near {
+        self.near(a, u32::MAX)
+    }
+
+    /// The cells one legal step from `a`, as `(id, distance)` nearest first, ties by id.
+    pub fn adjacent(&self, a: u32) -> Near {
+        self.near(a, DIAGONAL)
+    }
+
+    /// The first entries of `a`'s neighbour list, up to distance `radius`.
+    fn near(&self, a: u32, radius: u32) -> Near {
+        let mut out = Near {
+            buf: [(0, 0); 64],
+            len: 0,
+        };
+        let row = &self.table[a as usize * (SIDE * SIDE) as usize..][..(SIDE * SIDE) as usize];
+        let p = self.pos[a as usize] as isize;
+        let w = self.board.w as isize;
+        let list = &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize];
+        for &b in list {
+            let d = row[b as usize] as u32;
+            if d > radius {
+                break;
+            }
+            let (dr, dc) = (
+                b as isize / SIDE as isize - BOX as isize,
+                b as isize % SIDE as isize - BOX as isize,
+            );
+            out.buf[out.len] = (self.id[(p + dr * w + dc) as usize], d);
+            out.len += 1;
+        }
+        out
+    }
+
+    /// The exact distance from the table (`true`) when `b` is in `a`'s box and within
+    /// [`TABLE_RADIUS`], else a lower bound (`false`).
+    #[inline]
+    pub fn table_or_lower(&self, a: u32, b: u32) -> (u32, bool) {
+        if a == b {
+            return (0, true);
+        }
+        let (ra, ca) = self.rc[a as usize];
+        let (rb, cb) = self.rc[b as usize];
+        let (dr, dc) = (rb - ra, cb - ca);
+        if dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32 {
+            let t = self.table
+                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize];
+            if t != u8::MAX {
+                return (t as u32, true);
+            }
+            return (self.lower(a, b).max(TABLE_RADIUS + 1), false);
+        }
+        (self.lower(a, b), false)
     }
 
     /// A lower bound on [`Metric::d`] from the cells' rows and columns alone (octile, or
@@ -437,21 +523,14 @@ struct Tour<'s> {
     queued: Vec<bool>,
 }
 
-/// A copy of a neighbour list on the stack (at most 64 entries, nearest first).
-struct Near {
+/// A neighbour list on the stack (at most 48 entries, nearest first).
+pub(crate) struct Near {
     buf: [(u32, u32); 64],
     len: usize,
 }
 
 impl Near {
-    fn of(m: &Metric<'_>, a: u32) -> Near {
-        let list = m.neighbours(a);
-        let len = list.len().min(64);
-        let mut buf = [(0u32, 0u32); 64];
-        buf[..len].copy_from_slice(&list[..len]);
-        Near { buf, len }
-    }
-    fn items(&self) -> &[(u32, u32)] {
+    pub fn items(&self) -> &[(u32, u32)] {
         &self.buf[..self.len]
     }
 }
@@ -633,13 +712,6 @@ impl Tour<'_> {
                 m.d(self.seq[a], self.seq[b]) as i64
             }
         };
-        let lower = |m: &Metric<'_>, a: usize, b: usize| -> i64 {
-            if b >= n {
-                0
-            } else {
-                m.lower(self.seq[a], self.seq[b]) as i64
-            }
-        };
         let (old, new) = match mv {
             Move::Reverse(p, q) => (
                 [(p - 1, p), (q, q + 1), (0, n)],
@@ -655,10 +727,18 @@ impl Tour<'_> {
             }
         };
         let old: i64 = old.iter().map(|&(a, b)| l(m, a, b, false)).sum();
-        // the new links' straight-line lower bounds first: a move they already rule out
-        // needs no distance search
-        let floor: i64 = new.iter().map(|&(a, b)| lower(m, a, b)).sum::<i64>() - old;
-        if floor >= bound {
+        // new links from the table where it has them, else their lower bounds first: a
+        // move those already rule out needs no distance search
+        let mut floor = -old;
+        let mut exact = true;
+        for &(a, b) in &new {
+            if b < n {
+                let (d, known) = m.table_or_lower(self.seq[a], self.seq[b]);
+                floor += d as i64;
+                exact &= known;
+            }
+        }
+        if exact || floor >= bound {
             return floor;
         }
         new.iter().map(|&(a, b)| l(m, a, b, true)).sum::<i64>() - old
@@ -885,13 +965,8 @@ impl Tour<'_> {
         let w = self.params.window;
         let mut best: Option<(i64, Move)> = None;
         for end in [self.seq[s], self.seq[e]] {
-            let near: Vec<u32> = m
-                .neighbours(end)
-                .iter()
-                .take_while(|&&(_, d)| d <= DIAGONAL)
-                .map(|&(c, _)| c)
-                .collect();
-            for c in near {
+            let near = m.adjacent(end);
+            for &(c, _) in near.items() {
                 let Some(j) = self.pos(c) else { continue };
                 for k in [j, j.wrapping_sub(1)] {
                     if k >= self.n() || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > w {
@@ -916,8 +991,8 @@ impl Tour<'_> {
         let last = self.last;
         let (a, b) = (self.seq[i], self.seq[i + 1]);
         let e = m.d(a, b);
-        let na = Near::of(m, a);
-        let nb = Near::of(m, b);
+        let na = m.neighbours(a);
+        let nb = m.neighbours(b);
         let (na, nb) = (na.items(), nb.items());
         // a move changes turns at six cells at most: skip it unless its links alone come
         // within that much of an improvement
@@ -987,16 +1062,23 @@ impl Tour<'_> {
                     continue;
                 }
                 let (x, y) = (self.seq[s], self.seq[e]);
-                let mut cands: Vec<u32> = m
-                    .neighbours(x)
-                    .iter()
-                    .chain(m.neighbours(y).iter())
-                    .filter(|&&(_, d)| d <= DIAGONAL)
-                    .map(|&(c, _)| c)
-                    .collect();
+                let (ax, ay) = (m.adjacent(x), m.adjacent(y));
+                let mut cands = [0u32; 16];
+                let mut nc = 0;
+                for &(c, _) in ax.items().iter().chain(ay.items()) {
+                    cands[nc] = c;
+                    nc += 1;
+                }
+                let cands = &mut cands[..nc];
                 cands.sort_unstable();
-                cands.dedup();
-                for c in cands {
+                let mut kept = 0;
+                for j in 0..cands.len() {
+                    if j == 0 || cands[j] != cands[kept - 1] {
+                        cands[kept] = cands[j];
+                        kept += 1;
+                    }
+                }
+                for &c in &cands[..kept] {
                     let Some(j) = self.pos(c) else { continue };
                     for k in [j, j.wrapping_sub(1)] {
                         if k >= self.n() || (k + 1 >= s && k <= e) || k.abs_diff(s) > w || k > last
