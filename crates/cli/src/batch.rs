@@ -8,7 +8,7 @@
 use crate::{files, robot};
 use anyhow::{Context, Result, bail};
 use boustro::metrics::{Report, validate};
-use boustro::output::plan_json_with_map;
+use boustro::output::PlanDocument;
 use boustro::{Grid, PlanOptions, default_start};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
@@ -96,11 +96,15 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
         .with_context(|| map.display().to_string())?;
     let time = t.elapsed();
     let report = Report::new(grid, &plan.path);
-    let valid = validate(grid, &plan.path, plan.length()).is_valid();
+    let validation = validate(grid, &plan.path, plan.length());
+    let valid = validation.is_valid();
     if let Some(out) = json {
         let meta = prepared.meta();
-        let frame = meta.as_ref().map(|m| (m, args.robot.waypoint_mode()));
-        files::write_atomic(out, plan_json_with_map(grid, &plan, frame).as_bytes())?;
+        let mut doc = PlanDocument::measured(grid, &plan, report.clone(), &validation);
+        if let Some(m) = meta.as_ref() {
+            doc = doc.with_map(m, args.robot.waypoint_mode());
+        }
+        files::write_atomic_with(out, |w| doc.write_json(w))?;
     }
     Ok(Done {
         cells: report.covered_cells,

@@ -32,6 +32,15 @@ pub fn check_writable(path: &Path) -> Result<()> {
 /// earlier file untouched; a run killed mid-write leaves at most a `.NAME.tmp-PID-N` file
 /// beside it, never a half-written `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(path, |w| w.write_all(bytes))
+}
+
+/// [`write_atomic`] with the contents written by `fill` into a buffered writer of the
+/// temporary file, so that large outputs are streamed to disk instead of held in memory.
+pub fn write_atomic_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<()> {
     check_writable(path)?;
     let dir = path
         .parent()
@@ -66,15 +75,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         }
     };
     let result = (|| -> Result<()> {
-        f.write_all(bytes)
-            .and_then(|()| f.sync_all())
-            .with_context(|| {
-                format!(
-                    "{}: cannot write {} (expected free disk space)",
-                    path.display(),
-                    tmp.display()
-                )
-            })?;
+        let written = {
+            let mut buffered = std::io::BufWriter::with_capacity(1 << 20, &mut f);
+            fill(&mut buffered).and_then(|()| buffered.flush())
+        };
+        written.and_then(|()| f.sync_all()).with_context(|| {
+            format!(
+                "{}: cannot write {} (expected free disk space)",
+                path.display(),
+                tmp.display()
+            )
+        })?;
         drop(f);
         std::fs::rename(&tmp, path).with_context(|| {
             format!(

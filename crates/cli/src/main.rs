@@ -4,7 +4,7 @@ use anyhow::{Context, Result, bail};
 use boustro::astar::{AStar, Heuristic};
 use boustro::grid::components::Components;
 use boustro::metrics::{Report, validate};
-use boustro::output::{SvgOptions, plan_json_with_map, plan_svg};
+use boustro::output::{PlanDocument, SvgOptions, plan_svg};
 use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write as _;
@@ -336,7 +336,11 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         if let Some(out) = &args.json {
             let meta = prepared.meta();
             let map_frame = meta.as_ref().map(|m| (m, args.robot.waypoint_mode()));
-            files::write_atomic(out, plan_json_with_map(grid, &plan, map_frame).as_bytes())?;
+            let mut doc = PlanDocument::measured(grid, &plan, report.clone(), &v);
+            if let Some((meta, mode)) = map_frame {
+                doc = doc.with_map(meta, mode);
+            }
+            files::write_atomic_with(out, |w| doc.write_json(w))?;
         }
         if let Some(out) = &args.svg {
             let title = format!("{} — {} planner", map.display(), plan.planner);

@@ -5,7 +5,7 @@ use crate::plan::{Plan, PlanOptions, TransitionRecord};
 use boustro_decompose::Segment;
 use boustro_grid::{Cell, Grid};
 use boustro_io::MapMeta;
-use boustro_metrics::{Report, validate};
+use boustro_metrics::{Report, Validation, validate};
 use serde::{Deserialize, Serialize};
 
 /// One entry of `order`.
@@ -76,9 +76,23 @@ pub struct PlanDocument {
 }
 
 impl PlanDocument {
-    /// The document for a plan on `grid`.
+    /// The document for a plan on `grid` (measures and validates the walk).
     pub fn new(grid: &Grid, plan: &Plan) -> Self {
         let v = validate(grid, &plan.path, plan.length());
+        PlanDocument::measured(grid, plan, Report::new(grid, &plan.path), &v)
+    }
+
+    /// The document for a plan whose [`Report`] and [`Validation`] the caller has already
+    /// made (so that a large walk is not measured twice).
+    ///
+    /// ```
+    /// use boustro::{metrics::{validate, Report}, output::PlanDocument, plan, Cell, Grid, PlanOptions};
+    /// let g = Grid::from_ascii("...\n...").unwrap();
+    /// let p = plan(&g, Cell::new(1, 0), "paper", &PlanOptions::default()).unwrap();
+    /// let (r, v) = (Report::new(&g, &p.path), validate(&g, &p.path, p.length()));
+    /// assert_eq!(PlanDocument::measured(&g, &p, r, &v), PlanDocument::new(&g, &p));
+    /// ```
+    pub fn measured(grid: &Grid, plan: &Plan, metrics: Report, v: &Validation) -> Self {
         PlanDocument {
             rows: grid.rows(),
             cols: grid.cols(),
@@ -104,7 +118,7 @@ impl PlanDocument {
                 cells: plan.unreachable.clone(),
                 segments: plan.unreachable_segments.clone(),
             },
-            metrics: Report::new(grid, &plan.path),
+            metrics,
             valid: v.is_valid(),
             validation: v.summary(),
             resolution_m: None,
@@ -119,6 +133,140 @@ impl PlanDocument {
         self.origin = Some(meta.origin);
         self.waypoints = Some(waypoints(&self.path, self.rows, meta, mode));
         self
+    }
+
+    /// The document as JSON text: pretty-printed down to the elements of its lists (one
+    /// key a line, one cell, segment or transition a line), anything deeper on one line,
+    /// ending in a newline.
+    ///
+    /// ```
+    /// use boustro::{output::PlanDocument, plan, Cell, Grid, PlanOptions};
+    /// let g = Grid::from_ascii("..").unwrap();
+    /// let p = plan(&g, Cell::new(0, 0), "paper", &PlanOptions::default()).unwrap();
+    /// let text = PlanDocument::new(&g, &p).to_json();
+    /// assert!(text.contains("\"path\": [\n    [0, 0],\n    [0, 1]\n  ],"));
+    /// ```
+    pub fn to_json(&self) -> String {
+        let mut out = Vec::with_capacity(20 * self.path.len() + 4096);
+        // writing plain structs of numbers and strings into memory cannot fail
+        if self.write_json(&mut out).is_err() {
+            return String::new();
+        }
+        String::from_utf8(out).unwrap_or_default()
+    }
+
+    /// [`PlanDocument::to_json`] written to `w` as it is made (a large plan's text is
+    /// never held in memory whole).
+    ///
+    /// ```
+    /// use boustro::{output::PlanDocument, plan, Cell, Grid, PlanOptions};
+    /// let g = Grid::from_ascii("...").unwrap();
+    /// let doc = PlanDocument::new(&g, &plan(&g, Cell::new(0, 0), "paper", &PlanOptions::default()).unwrap());
+    /// let mut bytes = Vec::new();
+    /// doc.write_json(&mut bytes).unwrap();
+    /// assert_eq!(bytes, doc.to_json().into_bytes());
+    /// ```
+    pub fn write_json<W: std::io::Write>(&self, mut w: W) -> std::io::Result<()> {
+        let mut ser = serde_json::Serializer::with_formatter(&mut w, Layout::default());
+        self.serialize(&mut ser).map_err(std::io::Error::other)?;
+        w.write_all(b"\n")
+    }
+}
+
+/// The JSON layout of plan documents: pretty-printed (two spaces an indent) down to the
+/// elements of the top-level object's lists and objects; anything nested deeper is
+/// written on one line (`[12, 34]`, `{"id": 1, "row": 0, "start": 0, "end": 4}`), so
+/// that a walk of millions of cells takes a line per cell, not four.
+#[derive(Clone, Copy, Debug, Default)]
+struct Layout {
+    /// Containers open.
+    depth: usize,
+    /// Whether the innermost open container has a value yet.
+    has_value: bool,
+}
+
+impl Layout {
+    /// Containers this deep or deeper are written on one line.
+    const INLINE: usize = 3;
+
+    fn inline(&self) -> bool {
+        self.depth >= Self::INLINE
+    }
+
+    fn newline<W: ?Sized + std::io::Write>(&self, w: &mut W, depth: usize) -> std::io::Result<()> {
+        w.write_all(b"\n")?;
+        for _ in 0..depth {
+            w.write_all(b"  ")?;
+        }
+        Ok(())
+    }
+
+    fn open<W: ?Sized + std::io::Write>(&mut self, w: &mut W, c: &[u8]) -> std::io::Result<()> {
+        self.depth += 1;
+        self.has_value = false;
+        w.write_all(c)
+    }
+
+    fn close<W: ?Sized + std::io::Write>(&mut self, w: &mut W, c: &[u8]) -> std::io::Result<()> {
+        if self.has_value && !self.inline() {
+            self.newline(w, self.depth - 1)?;
+        }
+        self.depth -= 1;
+        w.write_all(c)
+    }
+
+    fn item<W: ?Sized + std::io::Write>(&mut self, w: &mut W, first: bool) -> std::io::Result<()> {
+        if self.inline() {
+            if !first {
+                w.write_all(b", ")?;
+            }
+            Ok(())
+        } else {
+            if !first {
+                w.write_all(b",")?;
+            }
+            self.newline(w, self.depth)
+        }
+    }
+}
+
+impl serde_json::ser::Formatter for Layout {
+    fn begin_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.open(w, b"[")
+    }
+    fn end_array<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.close(w, b"]")
+    }
+    fn begin_array_value<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.item(w, first)
+    }
+    fn end_array_value<W: ?Sized + std::io::Write>(&mut self, _: &mut W) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
+    }
+    fn begin_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.open(w, b"{")
+    }
+    fn end_object<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        self.close(w, b"}")
+    }
+    fn begin_object_key<W: ?Sized + std::io::Write>(
+        &mut self,
+        w: &mut W,
+        first: bool,
+    ) -> std::io::Result<()> {
+        self.item(w, first)
+    }
+    fn begin_object_value<W: ?Sized + std::io::Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b": ")
+    }
+    fn end_object_value<W: ?Sized + std::io::Write>(&mut self, _: &mut W) -> std::io::Result<()> {
+        self.has_value = true;
+        Ok(())
     }
 }
 
@@ -135,8 +283,7 @@ impl PlanDocument {
 /// assert_eq!(json["options"]["effort"], "normal");
 /// ```
 pub fn plan_json(grid: &Grid, plan: &Plan) -> String {
-    // Serialising plain structs of numbers and strings cannot fail.
-    serde_json::to_string_pretty(&PlanDocument::new(grid, plan)).unwrap_or_default() + "\n"
+    PlanDocument::new(grid, plan).to_json()
 }
 
 /// The plan as pretty-printed JSON, with `resolution_m`, `origin` and `waypoints` when
@@ -163,5 +310,5 @@ pub fn plan_json_with_map(
     if let Some((meta, mode)) = map {
         doc = doc.with_map(meta, mode);
     }
-    serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
+    doc.to_json()
 }
