@@ -389,7 +389,15 @@ pub(crate) fn improve(
         params: *params,
         queue: VecDeque::new(),
         queued: vec![false; m.len()],
+        turn_at: Vec::new(),
     };
+    if params.turn > 0 {
+        t.turn_at = vec![false; m.len()];
+        for j in 1..n - 1 {
+            let c = t.seq[j];
+            t.turn_at[c as usize] = t.turn_here(m, j);
+        }
+    }
     for k in 0..n - 1 {
         if t.wasteful(m, k) {
             let c = t.seq[k];
@@ -521,6 +529,9 @@ struct Tour<'s> {
     params: Params,
     queue: VecDeque<u32>,
     queued: Vec<bool>,
+    /// With a turn cost: whether the order turns at each cell (by id; kept up to date by
+    /// [`Tour::apply_tracked`]), so that moves are screened without headings.
+    turn_at: Vec<bool>,
 }
 
 /// A neighbour list on the stack (at most 48 entries, nearest first).
@@ -592,7 +603,7 @@ impl Tour<'_> {
             }
             if let Some((mv, d)) = self.find(m, i as usize) {
                 total += d;
-                let touched = self.apply(mv);
+                let touched = self.apply_tracked(m, mv);
                 if let Some(u) = undo.as_deref_mut() {
                     u.push(self.inverse(mv));
                 }
@@ -647,13 +658,41 @@ impl Tour<'_> {
         if self.params.turn == 0 || !self.params.turn_links {
             return false;
         }
-        let hd = |m: &mut Metric<'_>, a: u32, b: u32| {
-            let d = m.d(a, b);
-            heading(m, a, b, d)
-        };
-        let h = hd(m, self.seq[k], self.seq[k + 1]);
-        (k >= 1 && hd(m, self.seq[k - 1], self.seq[k]) != h)
-            || (k + 2 < n && hd(m, self.seq[k + 1], self.seq[k + 2]) != h)
+        self.turns_at(m, k) || self.turns_at(m, k + 1)
+    }
+
+    /// Whether the order changes heading at position `j` (never at either end).
+    fn turn_here(&self, m: &mut Metric<'_>, j: usize) -> bool {
+        if j == 0 || j + 1 >= self.n() {
+            return false;
+        }
+        let (a, b, c) = (self.seq[j - 1], self.seq[j], self.seq[j + 1]);
+        let (dab, dbc) = (m.d(a, b), m.d(b, c));
+        let (h1, h2) = (heading(m, a, b, dab), heading(m, b, c, dbc));
+        h1 == JUMP || h2 == JUMP || h1 != h2
+    }
+
+    /// [`Tour::turn_here`] from the kept flags where there are any.
+    #[inline]
+    fn turns_at(&self, m: &mut Metric<'_>, j: usize) -> bool {
+        if self.turn_at.is_empty() {
+            self.turn_here(m, j)
+        } else {
+            j != 0 && j + 1 < self.n() && self.turn_at[self.seq[j] as usize]
+        }
+    }
+
+    /// [`Tour::apply`], keeping the turn flags of the cells whose links changed.
+    fn apply_tracked(&mut self, m: &mut Metric<'_>, mv: Move) -> Vec<u32> {
+        let touched = self.apply(mv);
+        if !self.turn_at.is_empty() {
+            for &c in &touched {
+                if let Some(j) = self.pos(c) {
+                    self.turn_at[c as usize] = self.turn_here(m, j);
+                }
+            }
+        }
+        touched
     }
 
     /// The cells at positions `lo..=hi` (clipped) of the order as it would be after
@@ -816,10 +855,7 @@ impl Tour<'_> {
                 continue;
             }
             last = j;
-            let (a, b, c) = (self.seq[j - 1], self.seq[j], self.seq[j + 1]);
-            let (dab, dbc) = (m.d(a, b), m.d(b, c));
-            let (h1, h2) = (heading(m, a, b, dab), heading(m, b, c, dbc));
-            if h1 == JUMP || h2 == JUMP || h1 != h2 {
+            if self.turns_at(m, j) {
                 count += 1;
             }
         }
@@ -910,7 +946,7 @@ impl Tour<'_> {
     fn kick(&mut self, m: &mut Metric<'_>, mv: Move, undo: &mut Vec<Move>) {
         undo.clear();
         let mut total = self.delta(m, mv);
-        let touched = self.apply(mv);
+        let touched = self.apply_tracked(m, mv);
         undo.push(self.inverse(mv));
         for c in touched {
             self.enqueue(c);
@@ -918,7 +954,7 @@ impl Tour<'_> {
         total += self.descend(m, Some(undo), 200);
         if total > 0 {
             while let Some(u) = undo.pop() {
-                self.apply(u);
+                self.apply_tracked(m, u);
             }
             self.clear_queue();
         }
@@ -1262,7 +1298,13 @@ mod tests {
                     params,
                     queue: VecDeque::new(),
                     queued: vec![false; cells],
+                    turn_at: vec![false; cells],
                 };
+                // the turn flags as improve keeps them
+                for j in 1..n - 1 {
+                    let c = t.seq[j];
+                    t.turn_at[c as usize] = t.turn_here(&mut m, j);
+                }
                 let r = |k: u64| (x >> k) as usize;
                 let mv = if x % 2 == 0 {
                     let p = 1 + r(8) % (last - 1);
@@ -1290,7 +1332,7 @@ mod tests {
                 let before = objective(&mut m, t.seq, 10);
                 let original = t.seq.to_vec();
                 let d = t.delta(&mut m, mv);
-                t.apply(mv);
+                t.apply_tracked(&mut m, mv);
                 let after = objective(&mut m, t.seq, 10);
                 assert_eq!(after - before, d, "closed {closed}: {mv:?}");
                 if closed {
@@ -1298,11 +1340,16 @@ mod tests {
                 }
                 // the inverse move restores the order (used to undo rejected kicks)
                 let inv = t.inverse(mv);
-                t.apply(inv);
+                t.apply_tracked(&mut m, inv);
                 assert_eq!(t.seq.to_vec(), original, "{mv:?} then {inv:?}");
-                t.apply(mv);
+                t.apply_tracked(&mut m, mv);
                 for (k, &c) in t.seq[..=last].iter().enumerate() {
                     assert_eq!(t.at[c as usize] as usize, k);
+                }
+                // the kept turn flags are the turns of the order as it is now
+                for j in 1..n - 1 {
+                    let kept = t.turns_at(&mut m, j);
+                    assert_eq!(kept, t.turn_here(&mut m, j), "{mv:?}: position {j}");
                 }
             }
         }
