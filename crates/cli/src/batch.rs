@@ -127,6 +127,21 @@ pub fn cmd_batch(args: BatchArgs) -> Result<()> {
     let jsons: Vec<Option<PathBuf>> = match &args.out {
         Some(dir) => {
             let files = outputs(&args.maps, dir)?;
+            // no plan may overwrite a map or a map's image
+            let inputs: Vec<(String, PathBuf)> = args
+                .maps
+                .iter()
+                .flat_map(|m| args.robot.inputs_of(m))
+                .collect();
+            let inputs: Vec<files::Role<'_>> = inputs
+                .iter()
+                .map(|(r, p)| (r.clone(), p.as_path()))
+                .collect();
+            let named: Vec<files::Role<'_>> = files
+                .iter()
+                .map(|f| ("--out".to_string(), f.as_path()))
+                .collect();
+            files::check_distinct(&inputs, &named)?;
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create directory {}", dir.display()))?;
             for f in &files {

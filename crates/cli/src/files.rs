@@ -2,7 +2,58 @@
 
 use anyhow::{Context, Result, bail};
 use std::io::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// A file the run reads or writes, with what it is there (`the map m.yaml`, `--json`,
+/// ...), for the messages of [`check_distinct`].
+pub type Role<'a> = (String, &'a Path);
+
+/// Fail, before anything is written, if an output would overwrite an input or another
+/// output: paths are compared after resolving `.`, `..` and symlinks, and existing files
+/// also by identity (device and inode), so a hard link to an input is caught too.
+pub fn check_distinct(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
+    for (k, (flag, out)) in outputs.iter().enumerate() {
+        if let Some((what, _)) = inputs.iter().find(|(_, i)| same_file(out, i)) {
+            bail!(
+                "{}: {flag} would overwrite {what} (expected an output file that is not an input)",
+                out.display()
+            );
+        }
+        if let Some((first, _)) = outputs[..k].iter().find(|(_, o)| same_file(out, o)) {
+            bail!(
+                "{}: {first} and {flag} name the same file (expected a separate file for each output)",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same file, existing or not.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    if let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        use std::os::unix::fs::MetadataExt as _;
+        return (ma.dev(), ma.ino()) == (mb.dev(), mb.ino());
+    }
+    resolved(a) == resolved(b)
+}
+
+/// `path` with symlinks, `.` and `..` resolved as far as it exists: the file itself if
+/// it exists, else its resolved directory and its name.
+fn resolved(path: &Path) -> PathBuf {
+    if let Ok(p) = path.canonicalize() {
+        return p;
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    match (dir.canonicalize(), path.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf()),
+    }
+}
 
 /// Fail early if `path`'s directory does not exist or `path` is a directory.
 pub fn check_writable(path: &Path) -> Result<()> {

@@ -307,6 +307,18 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     };
     let mut rows = Vec::new();
     for map in &args.maps {
+        // no output may overwrite an input or another output
+        let inputs = args.robot.inputs_of(map);
+        let inputs: Vec<files::Role<'_>> = inputs
+            .iter()
+            .map(|(r, p)| (r.clone(), p.as_path()))
+            .collect();
+        let mut outputs: Vec<files::Role<'_>> = [("--json", &args.json), ("--svg", &args.svg)]
+            .into_iter()
+            .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
+            .collect();
+        outputs.extend(args.robot.named_outputs());
+        files::check_distinct(&inputs, &outputs)?;
         let t0 = Instant::now();
         let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
         let grid = prepared.grid();

@@ -111,6 +111,43 @@ pub struct RobotArgs {
 }
 
 impl RobotArgs {
+    /// Every output file asked for, with its flag.
+    pub fn named_outputs(&self) -> Vec<(String, &Path)> {
+        [
+            ("--export-grid", &self.export_grid),
+            ("--csv", &self.csv),
+            ("--ros-path", &self.ros_path),
+            ("--geojson", &self.geojson),
+            ("--png", &self.png),
+        ]
+        .into_iter()
+        .filter_map(|(n, p)| p.as_deref().map(|p| (n.to_string(), p)))
+        .collect()
+    }
+
+    /// The files reading `map` takes in, each with what it is: the map itself and, for a
+    /// ROS map, the image its YAML names (when the YAML can be read; a YAML that cannot is reported by the
+    /// reader).
+    pub fn inputs_of(&self, map: &Path) -> Vec<(String, PathBuf)> {
+        let mut files = vec![(format!("the map {}", map.display()), map.to_path_buf())];
+        let ros = match self.format {
+            Some(f) => matches!(f, FormatArg::Ros),
+            None => Format::from_path(map) == Some(Format::Ros),
+        };
+        if ros
+            && let Ok(text) = std::fs::read_to_string(map)
+            && let Ok(info) = boustro::robot::ros::parse_ros_yaml(&text, map)
+        {
+            let what = format!(
+                "the image {} of the map {}",
+                info.image.display(),
+                map.display()
+            );
+            files.push((what, info.image));
+        }
+        files
+    }
+
     /// Every output file asked for.
     pub fn outputs(&self) -> Vec<&PathBuf> {
         [
