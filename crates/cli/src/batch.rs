@@ -14,6 +14,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::{IsTerminal as _, Write as _};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// Arguments of `boustro batch`.
@@ -116,8 +117,20 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
     })
 }
 
+/// Maps finished and maps in the running batch (both 0 outside `batch`).
+static PROGRESS: (AtomicUsize, AtomicUsize) = (AtomicUsize::new(0), AtomicUsize::new(0));
+
+/// `(finished, total)` maps of the running batch, for the interrupt handler.
+pub fn progress() -> (usize, usize) {
+    (
+        PROGRESS.0.load(Ordering::SeqCst),
+        PROGRESS.1.load(Ordering::SeqCst),
+    )
+}
+
 /// `boustro batch`.
 pub fn cmd_batch(args: BatchArgs) -> Result<()> {
+    PROGRESS.1.store(args.maps.len(), Ordering::SeqCst);
     crate::check_planner(&args.planner)?;
     if !args.robot.outputs().is_empty() {
         bail!(
@@ -177,6 +190,7 @@ pub fn cmd_batch(args: BatchArgs) -> Result<()> {
             .zip(jsons.par_iter())
             .map(|(map, json)| {
                 let r = plan_one(map, json.as_deref(), &args, &opts);
+                PROGRESS.0.fetch_add(1, Ordering::SeqCst);
                 bar.set_message(map.display().to_string());
                 bar.inc(1);
                 r

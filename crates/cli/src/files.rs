@@ -1,6 +1,6 @@
 //! Writing output files without ever leaving a half-written one.
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Result, bail};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -12,31 +12,49 @@ pub type Role<'a> = (String, &'a Path);
 /// output: paths are compared after resolving `.`, `..` and symlinks, and existing files
 /// also by identity (device and inode), so a hard link to an input is caught too.
 pub fn check_distinct(inputs: &[Role<'_>], outputs: &[Role<'_>]) -> Result<()> {
-    for (k, (flag, out)) in outputs.iter().enumerate() {
-        if let Some((what, _)) = inputs.iter().find(|(_, i)| same_file(out, i)) {
-            bail!(
-                "{}: {flag} would overwrite {what} (expected an output file that is not an input)",
-                out.display()
-            );
-        }
-        if let Some((first, _)) = outputs[..k].iter().find(|(_, o)| same_file(out, o)) {
-            bail!(
-                "{}: {first} and {flag} name the same file (expected a separate file for each output)",
-                out.display()
-            );
+    // each file's identity once: n inputs and m outputs cost n + m look-ups, not n x m
+    let mut seen: std::collections::BTreeMap<Identity, (bool, &str)> = Default::default();
+    for (what, input) in inputs {
+        seen.entry(identity(input)).or_insert((true, what));
+    }
+    for (flag, out) in outputs {
+        match seen.entry(identity(out)) {
+            std::collections::btree_map::Entry::Vacant(v) => {
+                v.insert((false, flag));
+            }
+            std::collections::btree_map::Entry::Occupied(o) => {
+                let (is_input, what) = *o.get();
+                if is_input {
+                    bail!(
+                        "{}: {flag} would overwrite {what} (expected an output file that is not an input)",
+                        out.display()
+                    );
+                }
+                bail!(
+                    "{}: {what} and {flag} name the same file (expected a separate file for each output)",
+                    out.display()
+                );
+            }
         }
     }
     Ok(())
 }
 
-/// Whether `a` and `b` name the same file, existing or not.
-pub fn same_file(a: &Path, b: &Path) -> bool {
+/// What makes two paths one file: its device and inode where it exists (so hard links
+/// and symlinks agree), else its resolved path.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Identity {
+    Inode(u64, u64),
+    Path(PathBuf),
+}
+
+fn identity(path: &Path) -> Identity {
     #[cfg(unix)]
-    if let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+    if let Ok(m) = std::fs::metadata(path) {
         use std::os::unix::fs::MetadataExt as _;
-        return (ma.dev(), ma.ino()) == (mb.dev(), mb.ino());
+        return Identity::Inode(m.dev(), m.ino());
     }
-    resolved(a) == resolved(b)
+    Identity::Path(resolved(path))
 }
 
 /// `path` with symlinks, `.` and `..` resolved as far as it exists: the file itself if
@@ -105,45 +123,51 @@ pub fn write_atomic_with(
     let mut attempt = 0u32;
     let (tmp, mut f) = loop {
         let tmp = dir.join(format!(".{name}.tmp-{}-{attempt}", std::process::id()));
+        // created and registered under the registry's lock, so that an interruption
+        // either sees it or comes before it exists
+        let mut list = PENDING.lock().unwrap_or_else(|e| e.into_inner());
         match std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
             .open(&tmp)
         {
-            Ok(f) => break (tmp, f),
+            Ok(f) => {
+                list.push(tmp.clone());
+                break (tmp, f);
+            }
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => {
                 attempt += 1;
             }
             Err(e) => {
-                return Err(e).with_context(|| {
-                    format!(
-                        "{}: cannot create a temporary file in {} (expected a writable directory)",
-                        path.display(),
-                        dir.display()
-                    )
-                });
+                return Err(WriteFailed(format!(
+                    "{}: cannot create a temporary file in {}: {e} (expected a writable directory)",
+                    path.display(),
+                    dir.display()
+                ))
+                .into());
             }
         }
     };
-    let result = (|| -> Result<()> {
+    let result = (|| -> Result<(), WriteFailed> {
         let written = {
             let mut buffered = std::io::BufWriter::with_capacity(1 << 20, &mut f);
             fill(&mut buffered).and_then(|()| buffered.flush())
         };
-        written.and_then(|()| f.sync_all()).with_context(|| {
-            format!(
-                "{}: cannot write {} (expected free disk space)",
+        pause_for_tests();
+        written.and_then(|()| f.sync_all()).map_err(|e| {
+            WriteFailed(format!(
+                "{}: cannot write {}: {e} (expected free disk space and a file size within the limits)",
                 path.display(),
                 tmp.display()
-            )
+            ))
         })?;
         drop(f);
-        std::fs::rename(&tmp, path).with_context(|| {
-            format!(
-                "{}: cannot rename {} to it (expected a replaceable file)",
+        std::fs::rename(&tmp, path).map_err(|e| {
+            WriteFailed(format!(
+                "{}: cannot rename {} to it: {e} (expected a replaceable file)",
                 path.display(),
                 tmp.display()
-            )
+            ))
         })?;
         // make the rename itself durable; not every platform can open a directory
         if let Ok(d) = std::fs::File::open(dir) {
@@ -151,10 +175,60 @@ pub fn write_atomic_with(
         }
         Ok(())
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    {
+        let mut list = PENDING.lock().unwrap_or_else(|e| e.into_inner());
+        if result.is_err() {
+            let _ = std::fs::remove_file(&tmp);
+        }
+        if let Some(k) = list.iter().position(|p| *p == tmp) {
+            list.swap_remove(k);
+        }
     }
-    result
+    Ok(result?)
+}
+
+/// Tests of interruptions set `BOUSTRO_TEST_WRITE_PAUSE_MS` to hold every write that long
+/// with its temporary file written but not yet renamed, so that a signal can be sent
+/// exactly then.
+fn pause_for_tests() {
+    if let Some(ms) = std::env::var_os("BOUSTRO_TEST_WRITE_PAUSE_MS")
+        .and_then(|v| v.to_str().and_then(|v| v.parse::<u64>().ok()))
+    {
+        std::thread::sleep(std::time::Duration::from_millis(ms));
+    }
+}
+
+/// A failure to write an output (a full disk, a file size limit, a read-only folder):
+/// the binary exits with [`WriteFailed::EXIT_CODE`] for it, not the code of bad input.
+#[derive(Debug)]
+pub struct WriteFailed(String);
+
+impl WriteFailed {
+    /// The exit code of a failed write.
+    pub const EXIT_CODE: u8 = 3;
+}
+
+impl std::fmt::Display for WriteFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for WriteFailed {}
+
+/// Temporary files being written now, removed by [`remove_pending`] when the run is
+/// interrupted.
+static PENDING: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Remove every temporary file being written (for the interrupt handler: what is not
+/// yet renamed into place is not an output). Holds the registry until the process
+/// exits, so no write registers a new one meanwhile.
+pub fn remove_pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    let list = PENDING.lock().unwrap_or_else(|e| e.into_inner());
+    for p in list.iter() {
+        let _ = std::fs::remove_file(p);
+    }
+    list
 }
 
 #[cfg(test)]

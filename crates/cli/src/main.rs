@@ -209,6 +209,9 @@ fn parse_cell(text: &str) -> Result<Cell, String> {
     })
 }
 
+/// The exit code of a run stopped by Ctrl-C or SIGTERM (128 + SIGINT, as shells report).
+const INTERRUPTED: u8 = 130;
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -224,11 +227,29 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // Ctrl-C or SIGTERM: no temporary file is left and no output is half-written (each
+    // is renamed into place whole, or not at all)
+    let _ = ctrlc::set_handler(|| {
+        let _held = files::remove_pending();
+        let (done, total) = batch::progress();
+        if total > 0 {
+            eprintln!(
+                "boustro: interrupted: {done} of {total} maps finished (run the same command again to plan them all)"
+            );
+        } else {
+            eprintln!("boustro: interrupted: nothing more was written");
+        }
+        std::process::exit(INTERRUPTED.into());
+    });
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("boustro: error: {}", one_line(&e));
-            ExitCode::from(2)
+            if e.downcast_ref::<files::WriteFailed>().is_some() {
+                ExitCode::from(files::WriteFailed::EXIT_CODE)
+            } else {
+                ExitCode::from(2)
+            }
         }
     }
 }
