@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 use std::time::Duration;
 
+mod batch_load;
 mod scaling;
 
 /// Project automation for Boustro.
@@ -41,6 +42,9 @@ enum Command {
         #[arg(long, default_value_t = 5.0)]
         slow: f64,
     },
+    /// Run `boustro batch` over 10 000 small maps, three 1000x1000 ones and 20 bad files;
+    /// check every plan and error line; write docs/batch-load.md. Takes minutes; not in CI.
+    BatchLoad,
     /// One measured plan, for `scaling` (prints one line; run in a child process).
     #[command(hide = true)]
     ScalingRun {
@@ -120,6 +124,12 @@ fn run(cli: Cli) -> Result<()> {
             let doc = scaling::run(&root, &settings)?;
             print!("{doc}");
             eprintln!("wrote docs/performance.md");
+        }
+        Command::BatchLoad => {
+            let doc = batch_load::run(&root)?;
+            std::fs::write(root.join("docs/batch-load.md"), &doc)?;
+            print!("{doc}");
+            eprintln!("wrote docs/batch-load.md");
         }
         Command::ScalingRun { case, planner } => {
             println!(

@@ -195,3 +195,31 @@ fn a_write_over_the_file_size_limit_fails_cleanly() {
     );
     assert!(temporaries(&d).is_empty());
 }
+
+#[test]
+fn two_batches_into_one_folder_leave_every_plan_whole() {
+    let d = tempdir("two-batches");
+    std::fs::create_dir(d.join("maps")).unwrap();
+    let text = std::fs::read_to_string(repo().join("maps/h3.map")).unwrap();
+    let mut args = vec!["batch", "--planner", "paper", "--out", "plans"];
+    let names: Vec<String> = (0..300).map(|k| format!("maps/m{k:03}.map")).collect();
+    for n in &names {
+        std::fs::write(d.join(n), &text).unwrap();
+    }
+    args.extend(names.iter().map(String::as_str));
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_boustro"))
+            .args(&args)
+            .current_dir(&d)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    for o in [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()] {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert_eq!(complete_plans(&d.join("plans")), 300);
+    assert!(temporaries(&d.join("plans")).is_empty());
+}
