@@ -442,7 +442,13 @@ fn quick(
     }
     let closed = opts.return_home;
     let base = tsp::Params {
-        window: QUICK_WINDOW,
+        // long moves pay where the kicks follow them; a descent alone does better with
+        // short ones
+        window: if n <= QUICK_FEW_KICKS_UPTO {
+            QUICK_WINDOW
+        } else {
+            QUICK_WINDOW_LARGE
+        },
         ..tsp::Params::default()
     };
     let mut m = tsp::Metric::new(board, &base);
@@ -494,8 +500,14 @@ const QUICK_FEW_KICKS_UPTO: usize = 200_000;
 /// Kicks a cell in [`quick`] above [`QUICK_KICKS_UPTO`] cells.
 const QUICK_FEW_KICKS: f64 = 0.1;
 
-/// Longest stretch of the order a move of [`quick`] reverses or shifts.
-const QUICK_WINDOW: usize = 1000;
+/// Longest stretch of the order a move of [`quick`] reverses or shifts, up to
+/// [`QUICK_FEW_KICKS_UPTO`] cells: long moves close the long transitions of a greedy
+/// walk.
+const QUICK_WINDOW: usize = 50_000;
+
+/// The same above [`QUICK_FEW_KICKS_UPTO`] cells, where no kick follows the descent
+/// (which ends shorter with short moves there).
+const QUICK_WINDOW_LARGE: usize = 1000;
 
 /// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the
 /// neighbour table takes about 100 bytes a cell: 300 MB at 3 million cells).
