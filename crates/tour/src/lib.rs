@@ -410,7 +410,8 @@ pub fn candidates(
 }
 
 /// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
-/// greedy constructions, the shortest of them improved for length alone (2-opt and
+/// greedy constructions (each with a descent first up to [`QUICK_KICKS_UPTO`] cells),
+/// the shortest of them improved for length alone (2-opt and
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, and up to [`QUICK_FEW_KICKS_UPTO`]
 /// [`QUICK_FEW_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
@@ -452,10 +453,16 @@ fn quick(
         ..tsp::Params::default()
     };
     let mut m = tsp::Metric::new(board, &base);
+    // on small maps every construction gets a descent first, and the shortest after it
+    // goes on (which construction descends best is not the shortest one before)
+    let descend_all = n <= QUICK_KICKS_UPTO;
     let mut pool: Vec<(i64, Vec<u32>)> = built
         .iter()
         .map(|w| {
-            let ids = order_of(board, &m, w, closed);
+            let mut ids = order_of(board, &m, w, closed);
+            if descend_all {
+                tsp::improve(&mut m, &mut ids, closed, &base, 0);
+            }
             (tsp::objective(&mut m, &ids, 0), ids)
         })
         .collect();
