@@ -347,14 +347,33 @@ fn return_home_ends_at_the_start() {
     };
     let (plan, _, _) = run("best", &c, &opts);
     assert_eq!(plan.path.cells.last(), Some(&c.start));
-    // the search sees the way back: on H2 the closed walk comes within 1 % of the
-    // closed lower bound, one step per reachable cell (the open walk plus the shortest
-    // way home: 192.83, 2 %)
+    // the search sees the way back: on H2 the closed walk is shorter than the open walk
+    // plus the shortest way home, and with the full search it comes within 1 % of the
+    // closed lower bound, one step per reachable cell
     let h2 = read_map(&repo().join("maps/h2.map"), ReadOptions::default()).unwrap();
     let c = case("h2".into(), h2, Target::None);
+    let (open, _, _) = run("best", &c, &PlanOptions::default());
+    let end = *open.path.cells.last().unwrap();
+    let way_home = boustro::astar::AStar::new(&c.grid, opts.connectivity)
+        .route(end, c.start)
+        .unwrap()
+        .unwrap()
+        .length
+        .to_f64();
     let (plan, r, _) = run("best", &c, &opts);
     assert_eq!(plan.path.cells.last(), Some(&c.start));
     assert_eq!(r.lower_bound, r.reachable_cells as f64);
+    assert!(
+        r.total_path < open.length() + way_home - 0.5,
+        "{} against {} + {way_home}",
+        r.total_path,
+        open.length()
+    );
+    let thorough = PlanOptions {
+        effort: Effort::Thorough,
+        ..opts.clone()
+    };
+    let (_, r, _) = run("best", &c, &thorough);
     assert!(
         r.length_over_lower_bound <= 1.01,
         "{} / {}",

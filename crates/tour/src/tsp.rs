@@ -136,17 +136,9 @@ fn box_distances(board: &Board, p: usize, row: &mut [u8]) {
     }
 }
 
-/// `(row, column)` offsets of the directions N, E, S, W, NE, SE, SW, NW.
-const STEPS: [(i32, i32); 8] = [
-    (-1, 0),
-    (0, 1),
-    (1, 0),
-    (0, -1),
-    (-1, 1),
-    (1, 1),
-    (1, -1),
-    (-1, -1),
-];
+/// `(row, column)` offsets of the directions N, E, S, W, NE, SE, SW, NW (the board's
+/// direction order).
+const STEPS: [(i32, i32); 8] = boustro_grid::Connectivity::EIGHT_OFFSETS;
 
 /// Half the side of the distance box kept per cell.
 const BOX: i32 = 3;
@@ -272,18 +264,24 @@ impl<'b> Metric<'b> {
         if a == b {
             return (0, true);
         }
+        match self.boxed(a, b) {
+            Some(u8::MAX) => (self.lower(a, b).max(TABLE_RADIUS + 1), false),
+            Some(t) => (t as u32, true),
+            None => (self.lower(a, b), false),
+        }
+    }
+
+    /// The table entry of `b` in `a`'s box (`u8::MAX`: farther than [`TABLE_RADIUS`]),
+    /// `None` when `b` is outside the box.
+    #[inline]
+    fn boxed(&self, a: u32, b: u32) -> Option<u8> {
         let (ra, ca) = self.rc[a as usize];
         let (rb, cb) = self.rc[b as usize];
         let (dr, dc) = (rb - ra, cb - ca);
-        if dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32 {
-            let t = self.table
-                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize];
-            if t != u8::MAX {
-                return (t as u32, true);
-            }
-            return (self.lower(a, b).max(TABLE_RADIUS + 1), false);
-        }
-        (self.lower(a, b), false)
+        (dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32).then(|| {
+            self.table
+                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize]
+        })
     }
 
     /// A lower bound on [`Metric::d`] from the cells' rows and columns alone (octile, or
@@ -322,17 +320,10 @@ impl<'b> Metric<'b> {
         if a == b {
             return 0;
         }
-        let (ra, ca) = self.rc[a as usize];
-        let (rb, cb) = self.rc[b as usize];
-        let (dr, dc) = (rb - ra, cb - ca);
-        if dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32 {
-            let t = self.table
-                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize];
-            if t != u8::MAX {
-                return t as u32;
-            }
+        match self.boxed(a, b) {
+            Some(t) if t != u8::MAX => t as u32,
+            _ => self.lookup_far(a, b, limit),
         }
-        self.lookup_far(a, b, limit)
     }
 
     #[inline(never)]
