@@ -2,6 +2,8 @@
 //! queries of the criterion bench (one pass each, best of `--runs N`, default 5; `--map PREFIX` for one map).
 //!
 //! `cargo run --release -p boustro-benchmarks --example astar_ratio [-- --ours-only] [--runs N] [--map PREFIX]`
+// an example: it reports on stdout
+#![allow(clippy::print_stdout)]
 
 use boustro::Connectivity;
 use boustro::astar::{AStar, Heuristic};

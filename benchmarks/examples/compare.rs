@@ -9,6 +9,8 @@
 //! `Report` on the same map from the same start; peers' jumps, corner cuts and obstacle
 //! entries are counted and printed, not repaired. Everything but the time column is
 //! deterministic.
+// an example: it reports on stdout
+#![allow(clippy::print_stdout)]
 
 use boustro::astar::bfs_steps;
 use boustro::generate;

@@ -2,6 +2,8 @@
 //! free cell of the largest component nearest the lower-left corner, with stage timings
 //! (the least of `RUNS` runs per stage, which a busy machine disturbs least):
 //! `cargo run --release -p boustro-benchmarks --example plan_scale -- [SIDE] [PLANNER] [RUNS]`.
+// an example: it reports on stdout
+#![allow(clippy::print_stdout)]
 
 use boustro::PlanOptions;
 use boustro::metrics::{Report, validate};

@@ -1,4 +1,6 @@
 //! `cargo xtask <command>`: project automation (see `cargo xtask --help`).
+// the binary: stdout is its output
+#![allow(clippy::print_stdout)]
 
 use anyhow::Result;
 use clap::{Parser, Subcommand};

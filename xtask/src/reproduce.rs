@@ -1,6 +1,6 @@
 //! `cargo xtask reproduce-paper`: the paper's experiments on the bundled maps H1-H3.
 //!
-//! Every planner of [`boustro::planners`] plans every map in a rayon pool (two threads
+//! Every planner of [`boustro::planners()`] plans every map in a rayon pool (two threads
 //! by default); results are collected in input order, so the output does not depend on
 //! the thread count. The tables show, side by side, the paper's printed value, the value
 //! recomputed from the paper's own Tables 1-2 with its own Eq. 9-12, and ours.
@@ -162,7 +162,7 @@ pub struct MapResult {
     pub grid: Grid,
     /// The start used.
     pub start: Cell,
-    /// One result per planner, in [`boustro::planners`] order.
+    /// One result per planner, in [`boustro::planners()`] order.
     pub results: Vec<PlannerResult>,
 }
 

@@ -238,7 +238,7 @@ const BUCKETS_PER_UNIT: f64 = 32.0;
 /// one expansion under a consistent heuristic.
 const RING: usize = 256;
 const _: () = assert!(
-    RING >= 64 && RING % 64 == 0,
+    RING >= 64 && RING.is_multiple_of(64),
     "the ring's occupancy is whole words"
 );
 
@@ -776,10 +776,10 @@ mod tests {
         loop {
             let mut pick: Option<(usize, Length)> = None;
             for (i, b) in best.iter().enumerate() {
-                if let (Some(l), false) = (b, done[i]) {
-                    if pick.is_none_or(|(_, pl)| *l < pl) {
-                        pick = Some((i, *l));
-                    }
+                if let (Some(l), false) = (b, done[i])
+                    && pick.is_none_or(|(_, pl)| *l < pl)
+                {
+                    pick = Some((i, *l));
                 }
             }
             let (i, l) = pick?;

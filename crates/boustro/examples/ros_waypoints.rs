@@ -7,6 +7,8 @@
 //! Without arguments it plans the shared TurtleBot3 map (`$BOUSTRO_SHARED_MAPS`, default
 //! `../shared/maps` beside the workspace) and writes the CSV to the system's temporary
 //! folder; when that map is absent it says so and exits successfully.
+// an example: it shows its results on stdout
+#![allow(clippy::print_stdout)]
 
 use boustro::output::{WaypointMode, waypoints, waypoints_csv};
 use boustro::robot::reduce::{ReduceOptions, reduce, tool_cells_for};

@@ -170,7 +170,7 @@ pub trait Planner: Sync + std::fmt::Debug {
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError>;
 }
 
-/// Plan with the planner called `name` (see [`crate::planners`]).
+/// Plan with the planner called `name` (see [`crate::planners()`]).
 pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<Plan, PlanError> {
     let p = crate::planner(name).ok_or_else(|| PlanError::UnknownPlanner {
         name: name.to_string(),

@@ -155,10 +155,8 @@ pub fn build_walk(
         }
         path.push_leg(LegKind::Sweep { segment: seg.id }, &cells);
     }
-    if return_home {
-        if let Some(kind) = moves.make_into(path.end(), start, policy, &mut cells)? {
-            path.push_leg(LegKind::Transition { kind }, &cells);
-        }
+    if return_home && let Some(kind) = moves.make_into(path.end(), start, policy, &mut cells)? {
+        path.push_leg(LegKind::Transition { kind }, &cells);
     }
     Ok(path)
 }

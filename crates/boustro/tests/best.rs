@@ -5,6 +5,8 @@
 //! `cargo test -p boustro --release --test best -- --ignored --nocapture table` prints the
 //! comparison table (`BEST_ONLY=NAME` for some maps, `BEST_EFFORT=fast|normal|thorough`,
 //! `BEST_DEBUG=1` also prints every candidate walk's length / LB and turns).
+// the study views print their tables
+#![allow(clippy::print_stdout)]
 
 use boustro::generate;
 use boustro::grid::io::{ReadOptions, read_map};
@@ -402,10 +404,10 @@ fn turn_weight_trades_length_for_turns() {
                 ..PlanOptions::default()
             };
             let (_, r, _) = run("best", &c, &opts);
-            if let Some((_, turns)) = last {
-                if w > 1.0 {
-                    assert!(r.turns <= turns, "{} w={w}: {} > {turns}", c.name, r.turns);
-                }
+            if let Some((_, turns)) = last
+                && w > 1.0
+            {
+                assert!(r.turns <= turns, "{} w={w}: {} > {turns}", c.name, r.turns);
             }
             last = Some((r.total_path, r.turns));
         }

@@ -1,4 +1,6 @@
 //! `boustro`: coverage path planning from the command line.
+// the binary: stdout is its output
+#![allow(clippy::print_stdout)]
 
 use anyhow::{Context, Result, bail};
 use boustro::astar::{AStar, Heuristic};

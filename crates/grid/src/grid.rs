@@ -107,10 +107,10 @@ impl TryFrom<GridRepr> for Grid {
             });
         }
         let mut free = r.free;
-        if cells % 64 != 0 {
-            if let Some(last) = free.last_mut() {
-                *last &= (1u64 << (cells % 64)) - 1;
-            }
+        if !cells.is_multiple_of(64)
+            && let Some(last) = free.last_mut()
+        {
+            *last &= (1u64 << (cells % 64)) - 1;
         }
         let free_count = free.iter().map(|w| w.count_ones() as usize).sum();
         Ok(Grid {

@@ -29,7 +29,7 @@
 //!   largest y); the origin is the lower-left corner; cell centres are
 //!   `x = ox + (col + 0.5) res`, `y = oy + (rows - 1 - row + 0.5) res`, rotated by the
 //!   origin's yaw about the origin.
-//! - **Tool size is a coarser grid** ([`reduce`]): a coarse cell is one footprint of the
+//! - **Tool size is a coarser grid** ([`reduce()`]): a coarse cell is one footprint of the
 //!   tool, free only if all its fine cells are free, aligned to the map origin so the
 //!   coarse frame keeps the same origin. The free area this makes uncoverable is
 //!   reported, never hidden.

@@ -98,7 +98,7 @@ impl MapMeta {
     }
 
     /// The frame of a grid whose cells are `k x k` of this one's, with the same origin
-    /// (see [`crate::reduce`] for how the blocks are aligned to it).
+    /// (see [`crate::reduce()`] for how the blocks are aligned to it).
     ///
     /// ```
     /// use boustro_io::MapMeta;

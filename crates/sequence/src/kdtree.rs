@@ -172,7 +172,7 @@ impl KdEndpointIndex {
                 *best = Some(key);
             }
         }
-        let (q, split) = if depth % 2 == 0 {
+        let (q, split) = if depth.is_multiple_of(2) {
             (at.row, p.row)
         } else {
             (at.col, p.col)
@@ -196,7 +196,7 @@ fn build(points: &mut [Point], depth: usize) {
         return;
     }
     let mid = points.len() / 2;
-    if depth % 2 == 0 {
+    if depth.is_multiple_of(2) {
         points.select_nth_unstable_by_key(mid, |p| (p.row, p.col, p.segment));
     } else {
         points.select_nth_unstable_by_key(mid, |p| (p.col, p.row, p.segment));

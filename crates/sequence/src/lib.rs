@@ -312,7 +312,7 @@ mod tests {
             }
             let segs = decompose(&g);
             let start = Cell::new(sr % rows, sc % cols);
-            let keep = |s: &Segment| s.id % 5 != 0;
+            let keep = |s: &Segment| !s.id.is_multiple_of(5);
             let a = greedy(&segs, start, keep);
             let b = greedy_quadratic(&segs, start, keep);
             prop_assert_eq!(&a, &b);
@@ -331,7 +331,7 @@ mod tests {
                 g.set_free(g.cell(i), x % 3 != 0);
             }
             let segs = decompose(&g);
-            let keep = |s: &Segment| s.id % 4 != 0;
+            let keep = |s: &Segment| !s.id.is_multiple_of(4);
             let mut fast = EndpointIndex::new(segs.iter().filter(|s| keep(s)));
             let mut kd = KdEndpointIndex::new(segs.iter().filter(|s| keep(s)));
             for (r, c, del) in queries {

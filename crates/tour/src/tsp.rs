@@ -489,10 +489,10 @@ fn local(m: &mut Metric<'_>, cells: &[u32], turn: u32, proposed: bool) -> i64 {
         cost += d as i64;
         if turn > 0 {
             let h = heading(m, w[0], w[1], d);
-            if let Some(ph) = prev_h {
-                if ph == JUMP || h == JUMP || ph != h {
-                    cost += turn as i64;
-                }
+            if let Some(ph) = prev_h
+                && (ph == JUMP || h == JUMP || ph != h)
+            {
+                cost += turn as i64;
             }
             prev_h = Some(h);
         }
@@ -1297,7 +1297,7 @@ mod tests {
                     t.turn_at[c as usize] = t.turn_here(&mut m, j);
                 }
                 let r = |k: u64| (x >> k) as usize;
-                let mv = if x % 2 == 0 {
+                let mv = if x.is_multiple_of(2) {
                     let p = 1 + r(8) % (last - 1);
                     let q = p + 1 + r(16) % (last - p);
                     Move::Reverse(p, q)

@@ -95,10 +95,10 @@ fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
     let mut img = RgbImage::from_pixel(w, h, OBSTACLE);
     let mut reachable = vec![true; grid.len()];
     for c in &plan.unreachable {
-        if grid.contains(*c) {
-            if let Some(r) = reachable.get_mut(grid.index(*c)) {
-                *r = false;
-            }
+        if grid.contains(*c)
+            && let Some(r) = reachable.get_mut(grid.index(*c))
+        {
+            *r = false;
         }
     }
     for c in grid.free_cells() {

@@ -45,7 +45,7 @@ pub enum BaselineOrder {
     RowsAlternating,
     /// Row order, always left to right (zigzag).
     RowsLeftToRight,
-    /// The alternating row order improved by [`two_opt`].
+    /// The alternating row order improved by 2-opt (`two_opt`).
     TwoOpt,
 }
 
