@@ -4,7 +4,6 @@
 
 use boustro::grid::io::{ReadOptions, read_map};
 use boustro::{Effort, PlanOptions, default_start};
-use boustro_benchmarks::random_map;
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -34,8 +33,9 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
     for side in [250, 1000] {
-        let grid = random_map(side, 20, 1);
-        let start = default_start(&grid).expect("free cell");
+        // the maps of docs/performance.md (`cargo xtask scaling`), from the same start
+        let grid = boustro::generate::random(side, side, 0.2, 1);
+        let start = boustro::generate::start_in_largest_component(&grid).expect("free cell");
         let mut group = c.benchmark_group(format!("plan-{side}x{side}-random20"));
         group.sample_size(10);
         for (label, p, opts) in &planners {

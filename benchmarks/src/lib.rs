@@ -44,17 +44,3 @@ pub fn movingai(map: &str) -> Option<(Grid, Vec<Query>)> {
         .collect();
     Some((grid, queries))
 }
-
-/// A random map: `side x side`, each cell blocked with probability `pct` / 100, from a
-/// fixed seed (xorshift), so every run plans the same map.
-pub fn random_map(side: u32, pct: u64, seed: u64) -> Grid {
-    let mut g = Grid::new(side, side);
-    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    for i in 0..g.len() {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        g.set_free(g.cell(i), x % 100 >= pct);
-    }
-    g
-}
