@@ -46,6 +46,7 @@ pub mod generate;
 pub mod output;
 mod plan;
 pub mod planners;
+mod task;
 mod walk;
 
 pub use boustro_astar as astar;
@@ -63,4 +64,5 @@ pub use plan::{
     default_start, plan, plan_default,
 };
 pub use planners::{DEFAULT_PLANNER, planner, planners};
+pub use task::{Zones, plan_with_zones};
 pub use walk::{TransitionPolicy, build_walk};

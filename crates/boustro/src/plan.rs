@@ -20,6 +20,30 @@ pub struct PlanOptions {
     pub turn_weight: f64,
     /// How much work planners that search (`best`) spend improving their walk.
     pub effort: Effort,
+    /// A cell the walk must end in (a dock), reachable from the start. `best` plans the
+    /// way there with the rest of its tour; the other planners add a shortest path to it
+    /// at the end. Ignored with `return_home`.
+    #[serde(default)]
+    pub end: Option<Cell>,
+}
+
+impl PlanOptions {
+    /// Where the walk must end, if anywhere: the start with `return_home`, else `end`.
+    ///
+    /// ```
+    /// use boustro::{Cell, PlanOptions};
+    /// let o = PlanOptions { end: Some(Cell::new(2, 3)), ..PlanOptions::default() };
+    /// assert_eq!(o.goal(Cell::new(0, 0)), Some(Cell::new(2, 3)));
+    /// let home = PlanOptions { return_home: true, ..o };
+    /// assert_eq!(home.goal(Cell::new(0, 0)), Some(Cell::new(0, 0)));
+    /// ```
+    pub fn goal(&self, start: Cell) -> Option<Cell> {
+        if self.return_home {
+            Some(start)
+        } else {
+            self.end
+        }
+    }
 }
 
 pub use boustro_tour::Effort;
@@ -32,12 +56,14 @@ impl Default for PlanOptions {
             heuristic: Heuristic::Euclidean,
             turn_weight: 0.0,
             effort: Effort::Normal,
+            end: None,
         }
     }
 }
 
 /// Why a plan could not be made.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlanError {
     /// The start is outside the map.
     #[error(
@@ -67,6 +93,64 @@ pub enum PlanError {
         name: String,
         /// The known names.
         known: String,
+    },
+    /// The end is outside the map.
+    #[error(
+        "end {end} is outside the {rows} x {cols} map (expected a row below {rows} and a column below {cols})"
+    )]
+    EndOutside {
+        /// The end asked for.
+        end: Cell,
+        /// Map rows.
+        rows: u32,
+        /// Map columns.
+        cols: u32,
+    },
+    /// The end is an obstacle.
+    #[error("end {end} is an obstacle (expected a free cell)")]
+    EndBlocked {
+        /// The end asked for.
+        end: Cell,
+    },
+    /// The end cannot be reached from the start (or is kept out).
+    #[error(
+        "end {end} cannot be reached from the start (expected a free cell the start reaches, outside the keep-out)"
+    )]
+    EndUnreachable {
+        /// The end asked for.
+        end: Cell,
+    },
+    /// The start is a keep-out cell.
+    #[error("start {start} is in the keep-out zone (expected a cell outside it)")]
+    StartKeptOut {
+        /// The start asked for.
+        start: Cell,
+    },
+    /// With `stay_inside`, the start is outside the region.
+    #[error(
+        "start {start} is outside the region, and transit must stay inside it (expected a start in the region)"
+    )]
+    StartOutsideRegion {
+        /// The start asked for.
+        start: Cell,
+    },
+    /// The planner's transitions cross obstacles, so it cannot keep out of a zone.
+    #[error(
+        "planner {name} walks straight through obstacles between segments, so it cannot keep out of a keep-out zone (expected best, paper or astar-assisted)"
+    )]
+    CannotKeepOut {
+        /// The planner.
+        name: String,
+    },
+    /// A zone mask does not have one entry per cell of the map.
+    #[error("the {what} mask has {len} cells but the map has {cells} (expected one per cell)")]
+    MaskSize {
+        /// Which mask.
+        what: &'static str,
+        /// Its length.
+        len: usize,
+        /// The map's cells.
+        cells: usize,
     },
     /// A transition found no path although both ends are reachable (a bug).
     #[error("internal error: no path from {from} to {to} inside one component")]
@@ -110,6 +194,9 @@ pub struct Plan {
     pub unreachable_segments: Vec<u32>,
     /// Time per stage.
     pub timings: StageTimings,
+    /// The zones it was planned under (none for a plain plan).
+    #[serde(default)]
+    pub zones: crate::task::Zones,
 }
 
 /// One transition between sweeps, as listed in JSON output.
@@ -126,6 +213,51 @@ pub struct TransitionRecord {
 }
 
 impl Plan {
+    /// The validator's rules for this plan: its zones and its fixed end.
+    pub fn rules(&self) -> boustro_metrics::Rules<'_> {
+        self.zones
+            .rules(self.options.end.filter(|_| !self.options.return_home))
+    }
+
+    /// For each cell of the walk: is it a *cover* waypoint (the first visit of a cell
+    /// to cover) rather than transit? The start counts as cover when it is a cell to
+    /// cover.
+    ///
+    /// ```
+    /// use boustro::{Cell, Grid, PlanOptions, plan_default};
+    /// let grid = Grid::from_ascii("...\n#.#\n...").unwrap();
+    /// let p = plan_default(&grid, Cell::new(0, 0), &PlanOptions::default()).unwrap();
+    /// let cover = p.cover_flags(&grid);
+    /// // every free cell is covered exactly once
+    /// assert_eq!(cover.iter().filter(|&&c| c).count(), grid.free_count());
+    /// ```
+    pub fn cover_flags(&self, grid: &Grid) -> Vec<bool> {
+        let rules = self.rules();
+        let mut seen = vec![false; grid.len()];
+        self.path
+            .cells
+            .iter()
+            .map(|&c| {
+                grid.contains(c) && {
+                    let i = grid.index(c);
+                    rules.covers(i) && !std::mem::replace(&mut seen[i], true)
+                }
+            })
+            .collect()
+    }
+
+    /// The walked length of the cover steps (steps into cover waypoints) and of the
+    /// transit steps, in that order.
+    pub fn cover_and_transit_lengths(&self, grid: &Grid) -> (f64, f64) {
+        let cover = self.cover_flags(grid);
+        let (mut c, mut t) = (0.0, 0.0);
+        for (k, w) in self.path.cells.windows(2).enumerate() {
+            let d = w[0].euclidean(w[1]);
+            if cover[k + 1] { c += d } else { t += d }
+        }
+        (c, t)
+    }
+
     /// The walked length of the path.
     pub fn length(&self) -> f64 {
         self.path
@@ -168,18 +300,46 @@ pub trait Planner: Sync + std::fmt::Debug {
     fn description(&self) -> &'static str;
     /// Plan a walk from `start` covering every free cell reachable from it.
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError>;
+
+    /// True if its walks take legal steps only (the Table 4 baselines with straight
+    /// transitions cross obstacles by design, so they cannot honour a keep-out zone).
+    fn legal_steps(&self) -> bool {
+        true
+    }
+
+    /// Plan a walk from `start` covering the cells `targets` marks (row-major) that the
+    /// start reaches, crossing the other free cells in transit only. By default the
+    /// targets' connected parts are covered one after another, nearest first, each by
+    /// [`Planner::plan`] on that part alone.
+    fn plan_targets(
+        &self,
+        grid: &Grid,
+        start: Cell,
+        targets: &[bool],
+        opts: &PlanOptions,
+    ) -> Result<Plan, PlanError> {
+        crate::task::by_parts(self, grid, start, targets, opts)
+    }
 }
 
-/// Plan with the planner called `name` (see [`crate::planners()`]).
-pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<Plan, PlanError> {
-    let p = crate::planner(name).ok_or_else(|| PlanError::UnknownPlanner {
+/// The planner called `name`, or the error listing the known names.
+pub(crate) fn planner_named(name: &str) -> Result<&'static dyn Planner, PlanError> {
+    crate::planner(name).ok_or_else(|| PlanError::UnknownPlanner {
         name: name.to_string(),
         known: crate::planners()
             .iter()
             .map(|p| p.name())
             .collect::<Vec<_>>()
             .join(", "),
-    })?;
+    })
+}
+
+/// Plan with the planner called `name` (see [`crate::planners()`]).
+pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<Plan, PlanError> {
+    let p = planner_named(name)?;
+    if let Some(end) = opts.end {
+        crate::task::check_end(grid, grid, start, end)?;
+    }
     p.plan(grid, start, opts)
 }
 

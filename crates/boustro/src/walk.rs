@@ -110,7 +110,8 @@ impl<'g> Transitions<'g> {
 }
 
 /// Build the walk for a visiting order: from `start`, for each visit a transition to its
-/// entry and a sweep of its segment, then (with `return_home`) a transition back.
+/// entry and a sweep of its segment, then (with a `goal`: the start for the return
+/// home, or a dock) a transition there.
 ///
 /// * `grid`, `segments`: the map and its decomposition.
 /// * `start`: a free cell; every visited segment must be reachable from it.
@@ -126,7 +127,7 @@ pub fn build_walk(
     policy: TransitionPolicy,
     conn: Connectivity,
     heuristic: Heuristic,
-    return_home: bool,
+    goal: Option<Cell>,
 ) -> Result<CoveragePath, PlanError> {
     let mut path = CoveragePath::new(start, conn);
     // room for every sweep and a few steps per transition, so the walk is not regrown
@@ -155,7 +156,10 @@ pub fn build_walk(
         }
         path.push_leg(LegKind::Sweep { segment: seg.id }, &cells);
     }
-    if return_home && let Some(kind) = moves.make_into(path.end(), start, policy, &mut cells)? {
+    if let Some(goal) = goal
+        && goal != path.end()
+        && let Some(kind) = moves.make_into(path.end(), goal, policy, &mut cells)?
+    {
         path.push_leg(LegKind::Transition { kind }, &cells);
     }
     Ok(path)

@@ -5,7 +5,7 @@
 use anyhow::{Context, Result, bail};
 use boustro::astar::{AStar, Heuristic};
 use boustro::grid::components::Components;
-use boustro::metrics::{Report, validate};
+use boustro::metrics::{Report, validate_with};
 use boustro::output::{PlanDocument, SvgOptions, plan_svg};
 use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -17,6 +17,7 @@ use std::time::Instant;
 mod batch;
 mod files;
 mod robot;
+mod zones;
 
 const EXAMPLES_PLAN: &str = "Examples:
   boustro plan maps/h2.map
@@ -154,6 +155,8 @@ struct PlanArgs {
     verbose: bool,
     #[command(flatten)]
     robot: robot::RobotArgs,
+    #[command(flatten)]
+    zones: zones::ZoneArgs,
 }
 
 #[derive(clap::Args, Debug)]
@@ -205,7 +208,7 @@ fn parse_turn_weight(text: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_cell(text: &str) -> Result<Cell, String> {
+pub(crate) fn parse_cell(text: &str) -> Result<Cell, String> {
     Cell::parse(text).ok_or_else(|| {
         format!("{text:?} is not a cell (expected ROW,COL with whole numbers, for example 4,0)")
     })
@@ -321,17 +324,19 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     {
         files::check_writable(out)?;
     }
-    let opts = PlanOptions {
+    let base = PlanOptions {
         connectivity: args.connectivity.into(),
         return_home: args.return_home,
         heuristic: args.heuristic.into(),
         turn_weight: args.turn_weight,
         effort: args.effort,
+        end: None,
     };
     let mut rows = Vec::new();
     for map in &args.maps {
         // no output may overwrite an input or another output
-        let inputs = args.robot.inputs_of(map);
+        let mut inputs = args.robot.inputs_of(map);
+        inputs.extend(args.zones.inputs());
         let inputs: Vec<files::Role<'_>> = inputs
             .iter()
             .map(|(r, p)| (r.clone(), p.as_path()))
@@ -345,17 +350,19 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         let t0 = Instant::now();
         let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
         let grid = prepared.grid();
+        let zones = args.zones.zones(&prepared)?;
         let read_time = t0.elapsed();
-        let start = match args.start {
-            Some(s) => s,
-            None if prepared.is_robot_map() => boustro::robot::start_in_largest_area(grid)
+        let start = match (args.start, args.zones.start_pose) {
+            (Some(s), _) => s,
+            (None, Some((x, y))) => zones::pose_cell(&prepared, &zones, x, y, "--start-pose", map)?,
+            (None, None) if prepared.is_robot_map() => boustro::robot::start_in_largest_area(grid)
                 .with_context(|| {
                     format!(
                         "{}: the planned grid has no free cell (expected at least one free cell to cover)",
                         map.display()
                     )
                 })?,
-            None => default_start(grid)
+            (None, None) => default_start(grid)
                 .with_context(|| {
                     format!(
                         "{}: the map has no free cell (expected at least one free cell to cover)",
@@ -363,10 +370,14 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
                     )
                 })?,
         };
-        let plan = boustro::plan(grid, start, &args.planner, &opts)
+        let opts = PlanOptions {
+            end: args.zones.end_cell(&prepared, &zones, map)?,
+            ..base.clone()
+        };
+        let plan = boustro::plan_with_zones(grid, start, &args.planner, &opts, &zones)
             .with_context(|| map.display().to_string())?;
-        let report = Report::new(grid, &plan.path);
-        let v = validate(grid, &plan.path, plan.length());
+        let report = Report::with_rules(grid, &plan.path, &plan.rules());
+        let v = validate_with(grid, &plan.path, plan.length(), &plan.rules());
         let t1 = Instant::now();
         if let Some(out) = &args.json {
             let meta = prepared.meta();
@@ -508,13 +519,49 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
             legs.transition_length
         );
     }
+    let (cover, transit) = plan.cover_and_transit_lengths(grid);
+    println!("cover       length {cover:.3}; transit length {transit:.3}");
+    if let Some(end) = plan.options.end.filter(|_| !plan.options.return_home) {
+        println!("end         {end}");
+    }
+    let z = &plan.zones;
+    if !z.is_empty() {
+        // marked cells that are free on the map (planned cells of the zone)
+        let count = |m: &Option<Vec<bool>>| {
+            m.as_ref().map(|m| {
+                (0..grid.len())
+                    .filter(|&i| m[i] && grid.is_free_index(i))
+                    .count()
+            })
+        };
+        let mut parts = Vec::new();
+        if let Some(n) = count(&z.region) {
+            parts.push(format!(
+                "region {n} free planned cells{}",
+                if z.stay_inside {
+                    ", transit inside it"
+                } else {
+                    ", transit may leave it"
+                }
+            ));
+        }
+        if let Some(n) = count(&z.keepout) {
+            parts.push(format!("keep-out {n} free planned cells (never entered)"));
+        }
+        println!("zones       {}", parts.join("; "));
+    }
+    let what = if z.region.is_some() {
+        "region cells"
+    } else {
+        "free cells"
+    };
     println!(
-        "coverage    {:.2} % of {} reachable free cells; {} revisits, {} turns",
+        "coverage    {:.2} % of {} reachable {what}; {} revisits, {} turns",
         m.coverage_pct, m.reachable_cells, m.revisits, m.turns
     );
     if !plan.unreachable.is_empty() {
         println!(
-            "unreachable {} free cells cannot be reached from the start",
+            "unreachable {} {what} cannot be reached from the start",
             plan.unreachable.len()
         );
     }

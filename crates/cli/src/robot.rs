@@ -7,7 +7,7 @@ use boustro::Grid;
 use boustro::grid::io::MapError;
 use boustro::grid::io::to_movingai;
 use boustro::output::{
-    PngOptions, WaypointMode, path_geojson, plan_png, ros_path_yaml, waypoints, waypoints_csv,
+    PngOptions, WaypointMode, path_geojson, plan_png, plan_waypoints, ros_path_yaml, waypoints_csv,
 };
 use boustro::robot::reduce::{inflate_cells_for, tool_cells_for};
 use boustro::robot::{
@@ -436,7 +436,7 @@ pub fn write_outputs(p: &Prepared, plan: &boustro::Plan, args: &RobotArgs) -> Re
         // prepare() refused this already
         bail!("waypoint outputs need map coordinates (give --resolution METERS)");
     };
-    let wps = waypoints(&plan.path.cells, grid.rows(), &meta, args.waypoint_mode());
+    let wps = plan_waypoints(grid, plan, &meta, args.waypoint_mode());
     for (flag, out) in outs {
         let text = match flag {
             "--csv" => waypoints_csv(&wps),

@@ -148,15 +148,18 @@ fn ros_room_at_tool_size_writes_every_output() {
     }
     let first = &wps[0];
     let csv = std::fs::read_to_string(&csv).unwrap();
-    assert_eq!(csv.lines().next(), Some("x,y,yaw"));
+    assert_eq!(csv.lines().next(), Some("x,y,yaw,kind"));
     assert_eq!(csv.lines().count(), wps.len() + 1);
     let fields: Vec<f64> = csv
         .lines()
         .nth(1)
         .unwrap()
         .split(',')
+        .take(3)
         .map(|f| f.parse().unwrap())
         .collect();
+    // no zones: every waypoint covers
+    assert!(csv.lines().skip(1).all(|l| l.ends_with(",cover")), "{csv}");
     assert!((fields[0] - first["x"].as_f64().unwrap()).abs() < 1e-6);
     let ros = std::fs::read_to_string(&ros).unwrap();
     assert!(
@@ -226,7 +229,7 @@ fn plain_image_with_resolution() {
     let csv = std::fs::read_to_string(&csv).unwrap();
     // three free coarse cells in an L: at least 3 waypoints after the header
     assert!(
-        csv.starts_with("x,y,yaw\n") && csv.lines().count() >= 4,
+        csv.starts_with("x,y,yaw,kind\n") && csv.lines().count() >= 4,
         "{csv}"
     );
     // waypoints without a resolution are refused before planning

@@ -76,6 +76,19 @@ pub enum LoadError {
         /// The limit in force.
         limit: u64,
     },
+    /// A zone file (a region to cover or a keep-out mask, see [`crate::zones`]) cannot be
+    /// read, is malformed, or does not fit the map.
+    #[error("{}{}: {message}", path.display(), location(*line, *column))]
+    Zone {
+        /// The zone file.
+        path: PathBuf,
+        /// 1-based line, where the JSON parser gives one.
+        line: Option<u64>,
+        /// 1-based column, where the JSON parser gives one.
+        column: Option<u64>,
+        /// What was wrong and what was expected.
+        message: String,
+    },
     /// An option has a value that cannot work (for example a tool smaller than a cell).
     #[error("{0}")]
     BadOption(String),

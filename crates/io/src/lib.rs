@@ -35,6 +35,15 @@
 //!   reported, never hidden.
 //! - **A start the robot can use** ([`start_in_largest_area`]): the paper's lower-left rule
 //!   within the largest free area, since a SLAM map's corner cell is often a speck outside.
+//! - **Zones are cell masks on the fine map, then on the planned grid** ([`zones`]): a
+//!   region to cover or keep-out areas, from GeoJSON polygons in map-frame metres, a ROS
+//!   YAML mask (read with the map's own parser and classifier, resampled by geometry), or
+//!   a plain image of the map's size. Marked mask pixels are the ones a map would call
+//!   occupied, as in Nav2's filter masks. Both kinds err on the safe side: a fine cell is
+//!   in the region when its centre is (so a mask drawn by cell centres gives the same
+//!   cells as the polygon), but is forbidden when its square overlaps a keep-out area at
+//!   all; a planned cell is in the region only when all its fine cells are, and
+//!   forbidden when any is.
 //! - **Errors, not panics.** Every failure is a [`LoadError`] that prints as one line
 //!   naming the file (and line and column where the YAML parser gives them) and what was
 //!   expected.
@@ -75,6 +84,7 @@ mod raster;
 pub mod reduce;
 pub mod ros;
 mod start;
+pub mod zones;
 
 pub use error::LoadError;
 pub use load::{

@@ -78,13 +78,19 @@ pub struct Validation {
     pub obstacle_entries: Vec<BadStep>,
     /// Diagonal moves past a blocked orthogonal cell.
     pub corner_cuts: Vec<BadStep>,
+    /// Moves onto a keep-out cell ([`Rules::keepout`]), or with
+    /// [`Rules::stay_inside`] onto a cell outside the region.
+    pub forbidden_entries: Vec<BadStep>,
+    /// The walk does not end where [`Rules::end`] says.
+    pub wrong_end: bool,
     /// Reachable free cells never visited (at most the first 100 are listed).
     pub missed: Vec<Cell>,
     /// How many reachable free cells were never visited.
     pub missed_count: usize,
-    /// Free cells reachable from the start.
+    /// Cells to cover: free cells reachable from the start (by the allowed cells), in
+    /// the region if there is one.
     pub reachable: usize,
-    /// Distinct reachable free cells visited.
+    /// Distinct cells to cover visited.
     pub covered: usize,
     /// Length walked, by straight-line length of every move.
     pub walked_length: f64,
@@ -101,6 +107,8 @@ impl Validation {
             && self.jumps.is_empty()
             && self.obstacle_entries.is_empty()
             && self.corner_cuts.is_empty()
+            && self.forbidden_entries.is_empty()
+            && !self.wrong_end
             && self.missed_count == 0
             && self.length_matches()
     }
@@ -147,6 +155,16 @@ impl Validation {
                 first(&self.corner_cuts)
             ));
         }
+        if !self.forbidden_entries.is_empty() {
+            parts.push(format!(
+                "{} keep-out entries{}",
+                self.forbidden_entries.len(),
+                first(&self.forbidden_entries)
+            ));
+        }
+        if self.wrong_end {
+            parts.push("walk does not end at the end cell".to_string());
+        }
         if self.missed_count > 0 {
             parts.push(format!(
                 "{} reachable cells missed (first: {})",
@@ -166,11 +184,59 @@ impl Validation {
     }
 }
 
+/// What else a walk must respect, beyond the map: the zones of a task. Masks are
+/// row-major over the grid (`grid.len()` entries; a shorter mask counts as unmarked
+/// beyond its end).
+///
+/// ```
+/// use boustro_grid::{path::{CoveragePath, LegKind}, Cell, Connectivity, Grid};
+/// use boustro_metrics::{validate_with, Rules};
+/// let grid = Grid::from_ascii("...").unwrap();
+/// let mut path = CoveragePath::new(Cell::new(0, 0), Connectivity::Four);
+/// path.push_leg(LegKind::Sweep { segment: 1 }, &[Cell::new(0, 0), Cell::new(0, 1)]);
+/// // cover the first two cells only: valid
+/// let region = [true, true, false];
+/// let rules = Rules { region: Some(&region), ..Rules::default() };
+/// assert!(validate_with(&grid, &path, 1.0, &rules).is_valid());
+/// // the second cell is kept out: entering it is an error
+/// let keepout = [false, true, false];
+/// let rules = Rules { keepout: Some(&keepout), ..Rules::default() };
+/// let v = validate_with(&grid, &path, 1.0, &rules);
+/// assert_eq!(v.forbidden_entries.len(), 1);
+/// assert!(!v.is_valid());
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rules<'a> {
+    /// Cells never to be entered, not even in transit.
+    pub keepout: Option<&'a [bool]>,
+    /// Cells to cover; the others may be crossed in transit only. `None`: every free
+    /// cell.
+    pub region: Option<&'a [bool]>,
+    /// Transit stays in the region too: a cell outside it counts as kept out.
+    pub stay_inside: bool,
+    /// The cell the walk must end in.
+    pub end: Option<Cell>,
+}
+
+impl Rules<'_> {
+    /// True if a walk may enter the cell at `index` (a free cell of the map).
+    pub fn allows(&self, index: usize) -> bool {
+        let marked = |m: Option<&[bool]>| m.is_some_and(|m| m.get(index) == Some(&true));
+        let outside = self.stay_inside && self.region.is_some() && !marked(self.region);
+        !(marked(self.keepout) || outside)
+    }
+
+    /// True if the cell at `index` is one to cover (when reachable).
+    pub fn covers(&self, index: usize) -> bool {
+        self.region.is_none_or(|m| m.get(index) == Some(&true))
+    }
+}
+
 /// The free cells reachable from `start` by legal steps, by a flood fill of its own
 /// (four-connected; with no corner cutting eight-connected reachability is the same).
-fn reachable_from(grid: &Grid, start: Cell) -> Vec<bool> {
+fn reachable_from(grid: &Grid, start: Cell, rules: &Rules<'_>) -> Vec<bool> {
     let mut seen = vec![false; grid.len()];
-    if !grid.is_free(start) {
+    if !grid.is_free(start) || !rules.allows(grid.index(start)) {
         return seen;
     }
     let mut stack = vec![start];
@@ -181,7 +247,7 @@ fn reachable_from(grid: &Grid, start: Cell) -> Vec<bool> {
             if grid.is_free_at(r + dr, k + dk) {
                 let n = Cell::new((r + dr) as u32, (k + dk) as u32);
                 let i = grid.index(n);
-                if !seen[i] {
+                if !seen[i] && rules.allows(i) {
                     seen[i] = true;
                     stack.push(n);
                 }
@@ -202,19 +268,41 @@ fn move_length(a: Cell, b: Cell) -> f64 {
 /// * `path`: the walk (its `start`, `connectivity` and `cells`; legs are not used).
 /// * `reported_length`: the length the planner reported, to compare with the walk.
 pub fn validate(grid: &Grid, path: &CoveragePath, reported_length: f64) -> Validation {
+    validate_with(grid, path, reported_length, &Rules::default())
+}
+
+/// [`validate`] under the rules of a task: keep-out cells are never entered (nor,
+/// with `stay_inside`, cells outside the region), only the region's cells reachable
+/// from the start through allowed cells must be visited, and the walk ends at `end`.
+pub fn validate_with(
+    grid: &Grid,
+    path: &CoveragePath,
+    reported_length: f64,
+    rules: &Rules<'_>,
+) -> Validation {
     let cells = &path.cells;
     let mut v = Validation {
         wrong_start: cells.first() != Some(&path.start),
         start_blocked: !grid.is_free(path.start),
+        wrong_end: rules.end.is_some() && cells.last() != rules.end.as_ref(),
         reported_length,
         ..Validation::default()
     };
+    if grid.contains(path.start) && !rules.allows(grid.index(path.start)) {
+        v.forbidden_entries.push(BadStep {
+            index: 0,
+            from: path.start,
+            to: path.start,
+        });
+    }
     for (index, w) in cells.windows(2).enumerate() {
         let (from, to) = (w[0], w[1]);
         let step = BadStep { index, from, to };
         v.walked_length += move_length(from, to);
         if !grid.is_free(to) {
             v.obstacle_entries.push(step);
+        } else if !rules.allows(grid.index(to)) {
+            v.forbidden_entries.push(step);
         }
         let dr = from.row.abs_diff(to.row);
         let dc = from.col.abs_diff(to.col);
@@ -230,8 +318,10 @@ pub fn validate(grid: &Grid, path: &CoveragePath, reported_length: f64) -> Valid
             _ => v.jumps.push(step),
         }
     }
-    let reach = reachable_from(grid, path.start);
-    v.reachable = reach.iter().filter(|&&r| r).count();
+    let reach = reachable_from(grid, path.start, rules);
+    v.reachable = (0..grid.len())
+        .filter(|&i| reach[i] && rules.covers(i))
+        .count();
     let mut visited = vec![false; grid.len()];
     for &c in cells {
         if grid.contains(c) {
@@ -239,7 +329,7 @@ pub fn validate(grid: &Grid, path: &CoveragePath, reported_length: f64) -> Valid
         }
     }
     for i in 0..grid.len() {
-        if reach[i] {
+        if reach[i] && rules.covers(i) {
             if visited[i] {
                 v.covered += 1;
             } else {
@@ -319,6 +409,12 @@ pub struct TransitionCounts {
 impl Report {
     /// Measure `path` on `grid`.
     pub fn new(grid: &Grid, path: &CoveragePath) -> Report {
+        Report::with_rules(grid, path, &Rules::default())
+    }
+
+    /// Measure `path` on `grid` under the rules of a task: coverage and the lower bound
+    /// count the cells to cover (the region's cells reachable through allowed cells).
+    pub fn with_rules(grid: &Grid, path: &CoveragePath, rules: &Rules<'_>) -> Report {
         let cells = &path.cells;
         // fold from +0.0: a float `sum` of nothing is -0.0 (printed "-0.000")
         let total_path: f64 = cells
@@ -352,8 +448,14 @@ impl Report {
                 collisions += 1;
             }
         }
-        let reach = reachable_from(grid, path.start);
+        let mut reach = reachable_from(grid, path.start, rules);
+        for (i, r) in reach.iter_mut().enumerate() {
+            *r = *r && rules.covers(i);
+        }
         let reachable_cells = reach.iter().filter(|&&r| r).count();
+        // a start outside the cells to cover is one more step to walk
+        let outside =
+            grid.contains(path.start) && reachable_cells > 0 && !reach[grid.index(path.start)];
         let mut visited = vec![false; grid.len()];
         let mut revisits = 0;
         for (k, &c) in cells.iter().enumerate() {
@@ -369,7 +471,9 @@ impl Report {
         let (turns, turn_degrees) = turns(cells);
         let free = grid.free_count() as f64;
         let closed = cells.len() > 1 && cells.first() == cells.last();
-        let lower_bound = if closed && reachable_cells > 1 {
+        let lower_bound = if outside {
+            (reachable_cells + usize::from(closed)) as f64
+        } else if closed && reachable_cells > 1 {
             reachable_cells as f64
         } else {
             reachable_cells.saturating_sub(1) as f64
@@ -460,6 +564,64 @@ pub fn turns(cells: &[Cell]) -> (usize, f64) {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn the_rules_of_a_task_are_checked() {
+        // a row of five cells; cover the middle three, keep the last out
+        let grid = Grid::from_ascii(".....").unwrap();
+        let c = |k: u32| Cell::new(0, k);
+        let walk = |ks: &[u32]| {
+            let mut p = CoveragePath::new(c(ks[0]), Connectivity::Four);
+            p.push_leg(
+                LegKind::Sweep { segment: 1 },
+                &ks.iter().map(|&k| c(k)).collect::<Vec<_>>(),
+            );
+            p
+        };
+        let region = [false, true, true, true, false];
+        let keepout = [false, false, false, false, true];
+        let rules = Rules {
+            region: Some(&region),
+            keepout: Some(&keepout),
+            stay_inside: false,
+            end: Some(c(3)),
+        };
+        // from outside the region, across it, ending at the end: valid
+        let p = walk(&[0, 1, 2, 3]);
+        let v = validate_with(&grid, &p, 3.0, &rules);
+        assert!(v.is_valid(), "{}", v.summary());
+        assert_eq!((v.reachable, v.covered), (3, 3));
+        let r = Report::with_rules(&grid, &p, &rules);
+        assert_eq!(
+            (r.reachable_cells, r.lower_bound, r.coverage_pct),
+            (3, 3.0, 100.0)
+        );
+        // into the keep-out cell: one forbidden entry, and the wrong end
+        let p = walk(&[0, 1, 2, 3, 4]);
+        let v = validate_with(&grid, &p, 4.0, &rules);
+        assert_eq!(v.forbidden_entries.len(), 1);
+        assert!(v.wrong_end && !v.is_valid());
+        assert!(v.summary().contains("keep-out"), "{}", v.summary());
+        // a region cell missed
+        let p = walk(&[0, 1, 2]);
+        let v = validate_with(&grid, &p, 2.0, &Rules { end: None, ..rules });
+        assert_eq!(v.missed, vec![c(3)]);
+        // staying inside: the start outside the region is itself an entry, and the
+        // cells behind the keep-out are out of reach
+        let inside = Rules {
+            stay_inside: true,
+            end: None,
+            ..rules
+        };
+        let v = validate_with(&grid, &walk(&[1, 2, 3]), 2.0, &inside);
+        assert!(v.is_valid(), "{}", v.summary());
+        let v = validate_with(&grid, &walk(&[0, 1, 2, 3]), 3.0, &inside);
+        assert_eq!(v.forbidden_entries.len(), 1);
+        // without rules, the plain validator
+        let v = validate_with(&grid, &walk(&[0, 1, 2, 3, 4]), 4.0, &Rules::default());
+        assert_eq!(v, validate(&grid, &walk(&[0, 1, 2, 3, 4]), 4.0));
+        assert!(v.is_valid());
+    }
     use super::*;
 
     fn path(start: Cell, cells: &[(u32, u32)], conn: Connectivity) -> CoveragePath {

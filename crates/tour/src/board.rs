@@ -24,13 +24,30 @@ pub(crate) struct Board {
     pub ndirs: usize,
     /// Number of reachable free cells.
     pub count: usize,
+    /// The cells to cover: the reachable free cells, or those of them a caller marked
+    /// (the others are crossed in transit only).
+    pub target: Vec<bool>,
+    /// Number of cells to cover.
+    pub targets: usize,
     /// Bit `d` set if the step from the position in direction `d` is legal (one byte
     /// read instead of up to three in the searches' inner loops).
     pub moves: Vec<u8>,
 }
 
 impl Board {
+    #[cfg(test)]
     pub fn new(grid: &Grid, reach: &[bool], conn: Connectivity) -> Board {
+        Board::with_targets(grid, reach, None, conn)
+    }
+
+    /// A board whose cells to cover are those of `reach` that `targets` marks (all of
+    /// them with `None`); both row-major over the grid.
+    pub fn with_targets(
+        grid: &Grid,
+        reach: &[bool],
+        targets: Option<&[bool]>,
+        conn: Connectivity,
+    ) -> Board {
         let w = grid.cols() as usize + 2;
         let h = grid.rows() as usize + 2;
         let mut free = vec![false; w * h];
@@ -45,6 +62,25 @@ impl Board {
                 }
             }
         }
+        let (target, targets) = match targets {
+            None => (free.clone(), count),
+            Some(t) => {
+                let mut target = vec![false; w * h];
+                let mut n = 0;
+                if cols > 0 {
+                    for (row, line) in t.chunks_exact(cols).enumerate() {
+                        let at = (row + 1) * w + 1;
+                        for (k, &m) in line.iter().enumerate() {
+                            if m && free[at + k] {
+                                target[at + k] = true;
+                                n += 1;
+                            }
+                        }
+                    }
+                }
+                (target, n)
+            }
+        };
         let wi = w as isize;
         let mut board = Board {
             w,
@@ -52,6 +88,8 @@ impl Board {
             offs: [-wi, 1, wi, -1, -wi + 1, wi + 1, wi - 1, -wi - 1],
             ndirs: conn.degree() as usize,
             count,
+            target,
+            targets,
             moves: Vec::new(),
         };
         let mut moves = vec![0u8; board.free.len()];
@@ -129,6 +167,11 @@ impl Board {
     /// The direction of the unit step from `p` to `q`, if they are neighbours.
     pub fn dir_between(&self, p: usize, q: usize) -> Option<usize> {
         (0..8).find(|&d| self.step(p, d) == q)
+    }
+
+    /// True when some reachable cells are crossed in transit only.
+    pub fn partial(&self) -> bool {
+        self.targets != self.count
     }
 
     /// All reachable cells in increasing position order.

@@ -82,8 +82,8 @@ fn cover(
 ) -> Vec<usize> {
     // free and not yet visited (a visited cell is one of the board's that is not open)
     let mut u = Unvisited {
-        open: board.free.clone(),
-        left: board.count,
+        open: board.target.clone(),
+        left: board.targets,
         blocks: Blocks::new(board),
         rooms,
     };
@@ -263,7 +263,7 @@ impl Blocks {
         let bw = board.w.div_ceil(SIDE);
         let bh = (board.free.len() / board.w).div_ceil(SIDE);
         let mut left = vec![0u32; bw * bh];
-        for p in board.cells() {
+        for p in board.cells().filter(|&p| board.target[p]) {
             left[Self::block(board, bw, p)] += 1;
         }
         Blocks { bw, bh, left }
@@ -359,7 +359,8 @@ impl Rooms {
             room[p] = k;
             stack.push(p);
             while let Some(q) = stack.pop() {
-                size += 1;
+                // cells crossed in transit only are no work left in the room
+                size += u32::from(board.target[q]);
                 for r in board.neighbours(q) {
                     if room[r] == u32::MAX && !door(r) {
                         room[r] = k;

@@ -122,6 +122,10 @@ pub struct TourOptions {
     pub effort: Effort,
     /// Cost of one turn in cell lengths for [`choose`]; 0 keeps the shortest walk.
     pub turn_weight: f64,
+    /// A cell the walk must end in (a dock): the tour search keeps it last, as it keeps
+    /// the start last with [`TourOptions::return_home`], so the way there is optimised
+    /// with the rest. Ignored with `return_home`.
+    pub end: Option<Cell>,
 }
 
 impl Default for TourOptions {
@@ -131,6 +135,7 @@ impl Default for TourOptions {
             return_home: false,
             effort: Effort::Normal,
             turn_weight: 0.0,
+            end: None,
         }
     }
 }
@@ -144,6 +149,12 @@ pub enum TourError {
     BadStart {
         /// The start asked for.
         start: Cell,
+    },
+    /// The end is not a free cell reachable from the start.
+    #[error("end {end} is not a free cell reachable from the start (expected one)")]
+    BadEnd {
+        /// The end asked for.
+        end: Cell,
     },
 }
 
@@ -163,7 +174,12 @@ pub fn cover_walk(grid: &Grid, start: Cell, opts: &TourOptions) -> Result<Vec<Ce
         return Err(TourError::BadStart { start });
     }
     let reach = reachable(grid, start);
-    let walks = candidates(grid, &reach, start, opts, None);
+    if let Some(end) = opts.end
+        && !(grid.contains(end) && reach[grid.index(end)])
+    {
+        return Err(TourError::BadEnd { end });
+    }
+    let walks = candidates(grid, &reach, None, start, opts, None);
     Ok(choose(walks, None, opts.turn_weight))
 }
 
@@ -186,7 +202,10 @@ pub struct Reference {
 /// length units per turn), then the continuations fill in between; [`choose`] decides
 /// between the results with the user's `turn_weight`.
 ///
-/// `reach` marks the cells to cover (those reachable from `start`); `reference`, a walk
+/// `reach` marks the cells the walk may enter (those reachable from `start`, row-major);
+/// `targets`, if given, those of them to cover (the others are crossed in transit only;
+/// all of `reach` with `None`); `opts.end`, if given, must be one of `reach`.
+/// `reference`, a walk
 /// to find fewer turns than (the engine bisects its turn cost where a continuation
 /// crosses the reference's turn count).
 ///
@@ -195,27 +214,32 @@ pub struct Reference {
 /// let grid = Grid::from_ascii("....\n.#..\n....").unwrap();
 /// let start = Cell::new(0, 0);
 /// let reach = reachable(&grid, start);
-/// let walks = boustro_tour::candidates(&grid, &reach, start, &Default::default(), None);
+/// let walks = boustro_tour::candidates(&grid, &reach, None, start, &Default::default(), None);
 /// assert!(!walks.is_empty());
 /// assert!(walks.iter().all(|w| w[0] == start && grid.free_cells().all(|c| w.contains(&c))));
 /// ```
 pub fn candidates(
     grid: &Grid,
     reach: &[bool],
+    targets: Option<&[bool]>,
     start: Cell,
     opts: &TourOptions,
     reference: Option<Reference>,
 ) -> Vec<Vec<Cell>> {
     let paper_turns = reference.map_or(usize::MAX, |r| r.turns);
-    let board = &Board::new(grid, reach, opts.connectivity);
+    let opts = &normalised(opts, start);
+    let board = &Board::with_targets(grid, reach, targets, opts.connectivity);
     let s = board.pos(start);
     let mut search = Search::new(board.free.len());
     let mut walks: Vec<Vec<Cell>> = Vec::new();
-    if let Some(w) = tree::walk(board, s) {
+    // (optimal for an open walk that may end anywhere)
+    if opts.end.is_none()
+        && let Some(w) = tree::walk(board, s)
+    {
         walks.push(finish(board, w, s, opts, &mut search, false));
         return walks;
     }
-    let tier = Tier::of(opts.effort, board.count);
+    let tier = Tier::of(opts.effort, board.targets);
     let knobs = [
         greedy::Knobs {
             avoid_split: true,
@@ -246,7 +270,7 @@ pub fn candidates(
     if tier == Tier::Fast {
         // the greedy walks as they come, no local search; above LARGE cells only the
         // one without the cut test (faster, and shorter on open and random maps)
-        let ks = if board.count > LARGE {
+        let ks = if board.targets > LARGE {
             &knobs[1..2]
         } else {
             &knobs[..2]
@@ -271,7 +295,8 @@ pub fn candidates(
     let t_grid = grid.transposed();
     let t_start = Cell::new(start.col, start.row);
     let t_reach = reachable(&t_grid, t_start);
-    let t_board = Board::new(&t_grid, &t_reach, opts.connectivity);
+    let t_targets = targets.map(|t| transposed(t, grid.rows() as usize, grid.cols() as usize));
+    let t_board = Board::with_targets(&t_grid, &t_reach, t_targets.as_deref(), opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
     let t_s = t_board.pos(t_start);
     let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
@@ -288,7 +313,7 @@ pub fn candidates(
     let base = tsp::Params::default();
     // with the return home the orders are closed tours (the start first and last), so
     // the local search sees the way back
-    let closed = opts.return_home;
+    let closed = opts.return_home || opts.end.is_some();
     let mut m_rows = tsp::Metric::new(board, &base);
     let mut m_cols = tsp::Metric::new(&t_board, &base);
     // the length variant's order, for the continuation below
@@ -306,7 +331,7 @@ pub fn candidates(
             let m = if flip { &mut m_cols } else { &mut m_rows };
             let b = if flip { &t_board } else { board };
             for w in walks_of.iter() {
-                let mut ids = order_of(b, m, w, closed);
+                let mut ids = order_of(b, m, w, opts, flip);
                 if descend_all {
                     tsp::improve(m, &mut ids, closed, &params, 0);
                 }
@@ -323,7 +348,7 @@ pub fn candidates(
         } else {
             (board, &mut m_rows, &mut search)
         };
-        let kicks = kicks_for(b.count, per_cell);
+        let kicks = kicks_for(b.targets, per_cell);
         tsp::improve(m, &mut ids, closed, &params, kicks);
         let home = b.pos(if flip { t_start } else { start });
         walks.push(walk_of(b, m, &ids, home, opts, search, flip));
@@ -353,7 +378,7 @@ pub fn candidates(
                 turn_links: true,
                 ..base
             };
-            let kicks = kicks_for(b.count, per_cell);
+            let kicks = kicks_for(b.targets, per_cell);
             tsp::improve(m, &mut ids, closed, &params, kicks);
             let w = walk_of(b, m, &ids, home, opts, search, flip);
             let fewer = score(&w).1 < paper_turns;
@@ -426,7 +451,7 @@ fn quick(
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {
-    let n = board.count;
+    let n = board.targets;
     let rooms = (n <= QUICK_KICKS_UPTO)
         .then(|| greedy::Rooms::new(board, s))
         .flatten();
@@ -441,7 +466,7 @@ fn quick(
                 .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
         );
     }
-    let closed = opts.return_home;
+    let closed = opts.return_home || opts.end.is_some();
     let base = tsp::Params {
         // long moves pay where the kicks follow them; a descent alone does better with
         // short ones
@@ -459,7 +484,7 @@ fn quick(
     let mut pool: Vec<(i64, Vec<u32>)> = built
         .iter()
         .map(|w| {
-            let mut ids = order_of(board, &m, w, closed);
+            let mut ids = order_of(board, &m, w, opts, false);
             if descend_all {
                 tsp::improve(&mut m, &mut ids, closed, &base, 0);
             }
@@ -576,9 +601,17 @@ fn finish(
     search: &mut Search,
     flip: bool,
 ) -> Vec<Cell> {
-    if opts.return_home {
-        let end = *w.last().unwrap_or(&home);
-        if let Some(back) = search.route(b, end, home) {
+    let goal = if opts.return_home {
+        Some(home)
+    } else {
+        opts.end
+            .map(|e| b.pos(if flip { Cell::new(e.col, e.row) } else { e }))
+    };
+    if let Some(goal) = goal {
+        let last = *w.last().unwrap_or(&home);
+        if last != goal
+            && let Some(back) = search.route(b, last, goal)
+        {
             w.extend_from_slice(&back[1..]);
         }
     }
@@ -670,26 +703,67 @@ pub fn choose(
     scored.swap_remove(best).2
 }
 
-/// The first-visit order of a walk as cell ids of `m`; with `closed`, a closed tour (the
-/// start again at the end), so that the local search sees the way back.
-fn order_of(board: &Board, m: &tsp::Metric<'_>, walk: &[usize], closed: bool) -> Vec<u32> {
+/// The first-visit order of a walk's cells to cover (its start first) as cell ids of
+/// `m`; with the return home a closed tour (the start again at the end), so that the
+/// local search sees the way back, and with an end that end last (and nowhere else),
+/// where the local search keeps it.
+fn order_of(
+    board: &Board,
+    m: &tsp::Metric<'_>,
+    walk: &[usize],
+    opts: &TourOptions,
+    flip: bool,
+) -> Vec<u32> {
     let mut ids: Vec<u32> = first_visits(board, walk)
         .iter()
         .map(|&p| m.id_of(p))
         .collect();
-    if closed && let Some(&home) = ids.first() {
-        ids.push(home);
+    if opts.return_home {
+        if let Some(&home) = ids.first() {
+            ids.push(home);
+        }
+    } else if let Some(e) = opts.end {
+        let e = m.id_of(board.pos(if flip { Cell::new(e.col, e.row) } else { e }));
+        if let Some(k) = ids.iter().skip(1).position(|&i| i == e) {
+            ids.remove(k + 1);
+        }
+        ids.push(e);
     }
     ids
 }
 
-/// The positions of a walk in the order it first enters them.
+/// The start of a walk, then the cells to cover in the order it first enters them.
 fn first_visits(board: &Board, walk: &[usize]) -> Vec<usize> {
     let mut seen = vec![false; board.free.len()];
     walk.iter()
-        .copied()
-        .filter(|&p| !std::mem::replace(&mut seen[p], true))
+        .enumerate()
+        .filter(|&(k, &p)| (k == 0 || board.target[p]) && !std::mem::replace(&mut seen[p], true))
+        .map(|(_, &p)| p)
         .collect()
+}
+
+/// The options as the search reads them: an end at the start is the return home, and
+/// the return home makes any end moot.
+fn normalised(opts: &TourOptions, start: Cell) -> TourOptions {
+    let mut o = *opts;
+    if o.end == Some(start) {
+        o.return_home = true;
+    }
+    if o.return_home {
+        o.end = None;
+    }
+    o
+}
+
+/// A row-major `rows x cols` mask, transposed (row-major `cols x rows`).
+fn transposed(mask: &[bool], rows: usize, cols: usize) -> Vec<bool> {
+    let mut t = vec![false; mask.len()];
+    for r in 0..rows {
+        for c in 0..cols {
+            t[c * rows + r] = mask[r * cols + c];
+        }
+    }
+    t
 }
 
 /// The walk through a visiting order: consecutive cells joined by shortest walks.
@@ -790,5 +864,123 @@ mod tests {
         assert!((len - want).abs() < 1e-9, "{len} {want}");
         assert_eq!(turns, boustro_metrics::turns(&walk).0);
         assert_eq!(score(&walk[..1]), (0.0, 0));
+    }
+
+    fn legal(grid: &Grid, w: &[Cell], conn: Connectivity) -> bool {
+        w.windows(2).all(|p| grid.can_step(p[0], p[1], conn))
+    }
+
+    /// A map with pillars, rooms and a one-wide door, so that every construction runs.
+    fn map() -> Grid {
+        Grid::from_ascii(
+            "..........#.......\n\
+             .##..##...#..##...\n\
+             .##..##...........\n\
+             ..........#..##...\n\
+             ######.####.......\n\
+             ..........#..#....\n\
+             ..##..##..#..#....\n\
+             ..................",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn only_the_targets_are_covered_and_transit_crosses_the_rest() {
+        let grid = map();
+        let start = Cell::new(7, 0);
+        let reach = reachable(&grid, start);
+        // cover the right part only (columns 11 and up): the start is outside it
+        let targets: Vec<bool> = (0..grid.len()).map(|i| grid.cell(i).col >= 11).collect();
+        for effort in Effort::ALL {
+            for conn in [Connectivity::Four, Connectivity::Eight] {
+                let opts = TourOptions {
+                    effort,
+                    connectivity: conn,
+                    ..Default::default()
+                };
+                let walks = candidates(&grid, &reach, Some(&targets), start, &opts, None);
+                assert!(!walks.is_empty());
+                let full = choose(
+                    candidates(&grid, &reach, None, start, &opts, None),
+                    None,
+                    0.0,
+                );
+                for w in &walks {
+                    assert_eq!(w[0], start);
+                    assert!(legal(&grid, w, conn), "{effort} {conn:?}");
+                    for i in 0..grid.len() {
+                        if targets[i] && reach[i] {
+                            assert!(
+                                w.contains(&grid.cell(i)),
+                                "{effort}: {} missed",
+                                grid.cell(i)
+                            );
+                        }
+                    }
+                }
+                // covering part of the map is shorter than covering all of it
+                let part = choose(walks, None, 0.0);
+                assert!(score(&part).0 < score(&full).0, "{effort} {conn:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_fixed_end_is_where_every_walk_ends() {
+        let grid = map();
+        let start = Cell::new(7, 0);
+        let reach = reachable(&grid, start);
+        let targets: Vec<bool> = (0..grid.len()).map(|i| grid.cell(i).row >= 5).collect();
+        // an end inside the cells to cover and one outside them
+        for end in [Cell::new(5, 17), Cell::new(0, 0)] {
+            for effort in Effort::ALL {
+                for t in [None, Some(&targets[..])] {
+                    let opts = TourOptions {
+                        effort,
+                        end: Some(end),
+                        ..Default::default()
+                    };
+                    let walks = candidates(&grid, &reach, t, start, &opts, None);
+                    for w in &walks {
+                        assert_eq!((w[0], *w.last().unwrap()), (start, end), "{effort}");
+                        assert!(legal(&grid, w, Connectivity::Eight));
+                        let want = |i: usize| reach[i] && t.is_none_or(|t| t[i]);
+                        assert!(
+                            (0..grid.len())
+                                .filter(|&i| want(i))
+                                .all(|i| w.contains(&grid.cell(i)))
+                        );
+                    }
+                    // the way to the end is planned with the rest: no longer than the
+                    // open walk and the shortest way from its end appended
+                    let open = TourOptions { end: None, ..opts };
+                    let o = choose(candidates(&grid, &reach, t, start, &open, None), None, 0.0);
+                    let mut tail =
+                        Search::new(Board::new(&grid, &reach, Connectivity::Eight).free.len());
+                    let b = Board::new(&grid, &reach, Connectivity::Eight);
+                    let back = tail
+                        .route(&b, b.pos(*o.last().unwrap()), b.pos(end))
+                        .unwrap();
+                    let appended =
+                        score(&o).0 + score(&back.iter().map(|&p| b.cell(p)).collect::<Vec<_>>()).0;
+                    let fixed = score(&choose(walks, None, 0.0)).0;
+                    assert!(
+                        fixed <= appended + 1e-9,
+                        "{effort} {end}: {fixed} > {appended}"
+                    );
+                }
+            }
+        }
+        let bad = TourOptions {
+            end: Some(Cell::new(4, 0)),
+            ..Default::default()
+        };
+        assert_eq!(
+            cover_walk(&grid, Cell::new(7, 0), &bad),
+            Err(TourError::BadEnd {
+                end: Cell::new(4, 0)
+            })
+        );
     }
 }

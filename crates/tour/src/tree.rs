@@ -6,6 +6,10 @@ use crate::board::Board;
 
 /// The optimal walk if the legal-step graph of the board is a tree, else `None`.
 pub(crate) fn walk(board: &Board, start: usize) -> Option<Vec<usize>> {
+    // the walk is exact for covering every cell, not some
+    if board.partial() {
+        return None;
+    }
     // a connected graph is a tree iff it has n - 1 edges
     let mut edges = 0usize;
     for p in board.cells() {

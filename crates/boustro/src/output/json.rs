@@ -1,11 +1,11 @@
 //! The JSON plan document (schema in `docs/json-schema.md`).
 
-use crate::output::waypoints::{Waypoint, WaypointMode, waypoints};
+use crate::output::waypoints::{Waypoint, WaypointMode, waypoints_with};
 use crate::plan::{Plan, PlanOptions, TransitionRecord};
 use boustro_decompose::Segment;
 use boustro_grid::{Cell, Grid};
 use boustro_io::MapMeta;
-use boustro_metrics::{Report, Validation, validate};
+use boustro_metrics::{Report, Validation, validate_with};
 use serde::{Deserialize, Serialize};
 
 /// One entry of `order`.
@@ -28,6 +28,51 @@ pub struct Unreachable {
     pub segments: Vec<u32>,
 }
 
+/// Runs of `true` as `[first, last]` index pairs.
+fn runs(flags: &[bool]) -> Vec<[usize; 2]> {
+    let mut out: Vec<[usize; 2]> = Vec::new();
+    for (k, &f) in flags.iter().enumerate() {
+        if !f {
+            continue;
+        }
+        match out.last_mut() {
+            Some(r) if r[1] + 1 == k => r[1] = k,
+            _ => out.push([k, k]),
+        }
+    }
+    out
+}
+
+/// The hash of a grid that a plan document stores: FNV-1a (64 bits) over its rows,
+/// columns and cells, as 16 hex digits.
+///
+/// ```
+/// use boustro::{Grid, output::map_hash};
+/// let a = Grid::from_ascii("..\n.#").unwrap();
+/// let b = Grid::from_ascii("..\n..").unwrap();
+/// assert_ne!(map_hash(&a), map_hash(&b));
+/// assert_eq!(map_hash(&a).len(), 16);
+/// ```
+pub fn map_hash(grid: &Grid) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |b: u8| {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    };
+    for b in grid
+        .rows()
+        .to_le_bytes()
+        .into_iter()
+        .chain(grid.cols().to_le_bytes())
+    {
+        eat(b);
+    }
+    for i in 0..grid.len() {
+        eat(u8::from(grid.is_free_index(i)));
+    }
+    format!("{h:016x}")
+}
+
 /// The whole document written by `--json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanDocument {
@@ -47,6 +92,14 @@ pub struct PlanDocument {
     pub options: PlanOptions,
     /// The walk: `[row, col]` cells, each consecutive pair one step.
     pub path: Vec<Cell>,
+    /// The cover waypoints of `path` (first visits of cells to cover) as runs
+    /// `[first, last]` of indices into it, inclusive; every other waypoint is transit.
+    #[serde(default)]
+    pub cover: Vec<[usize; 2]>,
+    /// A hash of the planned grid (FNV-1a, 64 bits, hex) so that a plan is not resumed on
+    /// another map ([`map_hash`]).
+    #[serde(default)]
+    pub map_hash: String,
     /// Walked length in cell units.
     pub length: f64,
     /// Every row segment of the map.
@@ -78,8 +131,9 @@ pub struct PlanDocument {
 impl PlanDocument {
     /// The document for a plan on `grid` (measures and validates the walk).
     pub fn new(grid: &Grid, plan: &Plan) -> Self {
-        let v = validate(grid, &plan.path, plan.length());
-        PlanDocument::measured(grid, plan, Report::new(grid, &plan.path), &v)
+        let rules = plan.rules();
+        let v = validate_with(grid, &plan.path, plan.length(), &rules);
+        PlanDocument::measured(grid, plan, Report::with_rules(grid, &plan.path, &rules), &v)
     }
 
     /// The document for a plan whose [`Report`] and [`Validation`] the caller has already
@@ -101,6 +155,8 @@ impl PlanDocument {
             connectivity: plan.path.connectivity.degree(),
             options: plan.options.clone(),
             path: plan.path.cells.clone(),
+            cover: runs(&plan.cover_flags(grid)),
+            map_hash: map_hash(grid),
             length: plan.length(),
             segments: plan.segments.as_slice().to_vec(),
             order: plan
@@ -131,7 +187,13 @@ impl PlanDocument {
     pub fn with_map(mut self, meta: &MapMeta, mode: WaypointMode) -> Self {
         self.resolution_m = Some(meta.resolution_m);
         self.origin = Some(meta.origin);
-        self.waypoints = Some(waypoints(&self.path, self.rows, meta, mode));
+        let mut cover = vec![false; self.path.len()];
+        for &[a, b] in &self.cover {
+            for f in cover.iter_mut().take(b + 1).skip(a) {
+                *f = true;
+            }
+        }
+        self.waypoints = Some(waypoints_with(&self.path, &cover, self.rows, meta, mode));
         self
     }
 

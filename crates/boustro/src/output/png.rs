@@ -1,5 +1,6 @@
 //! PNG pictures of plans, drawn pixel by pixel with the `image` crate (no fonts).
 
+use crate::output::{ZoneShade, zone_runs};
 use crate::plan::Plan;
 use boustro_grid::path::{LegKind, TransitionKind};
 use boustro_grid::{Cell, Grid};
@@ -33,6 +34,8 @@ const FREE: Rgb<u8> = Rgb([255, 255, 255]);
 const UNREACHABLE: Rgb<u8> = Rgb([214, 214, 214]);
 const OBSTACLE: Rgb<u8> = Rgb([64, 64, 64]);
 const GRID_LINE: Rgb<u8> = Rgb([232, 232, 232]);
+const KEPT_OUT: Rgb<u8> = Rgb([244, 170, 170]);
+const OUTSIDE_REGION: Rgb<u8> = Rgb([238, 232, 205]);
 const SWEEP: Rgb<u8> = Rgb([0, 139, 139]);
 const START: Rgb<u8> = Rgb([44, 160, 44]);
 const END: Rgb<u8> = Rgb([31, 119, 180]);
@@ -47,7 +50,8 @@ fn transition_colour(kind: TransitionKind) -> Rgb<u8> {
 }
 
 /// Draw a plan as PNG bytes: free cells white, obstacles dark grey, free cells the start
-/// cannot reach light grey, sweeps teal lines, transitions red (A*), orange (direct),
+/// cannot reach light grey, keep-out cells light red, free cells outside the region
+/// beige, sweeps teal lines, transitions red (A*), orange (direct),
 /// grey (adjacent) or magenta (straight), the start a green square and the end a blue one.
 /// Small maps (or small free areas, with [`PngOptions::crop`]) are scaled up, with faint
 /// cell borders from 6 pixels per cell; on large maps one cell is one pixel and the path
@@ -101,6 +105,15 @@ fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
             *r = false;
         }
     }
+    let mut shade: Vec<Option<ZoneShade>> = Vec::new();
+    for (r, a, b, z) in zone_runs(grid, plan) {
+        if shade.is_empty() {
+            shade = vec![None; grid.len()];
+        }
+        for c in a..b {
+            shade[grid.index(Cell::new(r, c))] = Some(z);
+        }
+    }
     for c in grid.free_cells() {
         // free cells are inside the window by construction; guard anyway
         if !inside(c) {
@@ -111,6 +124,11 @@ fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
             FREE
         } else {
             UNREACHABLE
+        };
+        let colour = match shade.get(grid.index(c)) {
+            Some(Some(ZoneShade::KeptOut)) => KEPT_OUT,
+            Some(Some(ZoneShade::OutsideRegion)) => OUTSIDE_REGION,
+            _ => colour,
         };
         fill_rect(&mut img, x, y, px, px, colour);
         if px >= 6 {

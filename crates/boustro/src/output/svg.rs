@@ -103,6 +103,21 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
             );
         }
     }
+    // zones: keep-out cells light red, free cells outside the region beige
+    for (r, a, b, z) in crate::output::zone_runs(grid, plan) {
+        let fill = match z {
+            crate::output::ZoneShade::KeptOut => "#f4aaaa",
+            crate::output::ZoneShade::OutsideRegion => "#eee8cd",
+        };
+        let _ = writeln!(
+            s,
+            r#"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="{fill}"/>"#,
+            a as f64 * px,
+            r as f64 * px,
+            (b - a) as f64 * px,
+            px
+        );
+    }
     // grid lines for small maps
     if px >= 8.0 {
         let _ = write!(s, r##"<g stroke="#ffffff" stroke-width="0.6">"##);
@@ -193,7 +208,12 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
     let ly = top + rows * px + 18.0;
     let _ = writeln!(
         s,
-        r##"<text x="4" y="{ly:.1}" font-size="12"><tspan fill="#2ca02c">● start</tspan>  <tspan fill="#1f77b4">■ end</tspan>  <tspan fill="#008b8b">- - sweep</tspan>  <tspan fill="#d62728">— A*</tspan>  <tspan fill="#ff7f0e">— direct</tspan>  <tspan fill="#444444">— adjacent</tspan>  <tspan fill="#c000c0">— straight</tspan>  <tspan fill="#8c8c8c">■ obstacle</tspan></text>"##
+        r##"<text x="4" y="{ly:.1}" font-size="12"><tspan fill="#2ca02c">● start</tspan>  <tspan fill="#1f77b4">■ end</tspan>  <tspan fill="#008b8b">- - sweep</tspan>  <tspan fill="#d62728">— A*</tspan>  <tspan fill="#ff7f0e">— direct</tspan>  <tspan fill="#444444">— adjacent</tspan>  <tspan fill="#c000c0">— straight</tspan>  <tspan fill="#8c8c8c">■ obstacle</tspan>{}</text>"##,
+        if plan.zones.is_empty() {
+            ""
+        } else {
+            r##"  <tspan fill="#e07070">■ keep-out</tspan>  <tspan fill="#c8b878">■ outside the region</tspan>"##
+        }
     );
     s.push_str("</svg>\n");
     s

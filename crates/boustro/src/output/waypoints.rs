@@ -15,6 +15,31 @@ pub struct Waypoint {
     pub y: f64,
     /// Heading in radians along the direction of travel.
     pub yaw: f64,
+    /// Whether the robot covers (cleans, mows) on the way to this waypoint or only
+    /// travels.
+    #[serde(default)]
+    pub kind: WaypointKind,
+}
+
+/// What the way to a waypoint is for.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WaypointKind {
+    /// The way there enters a cell to cover for the first time.
+    #[default]
+    Cover,
+    /// Travel only: over covered cells, or cells outside the region.
+    Transit,
+}
+
+impl WaypointKind {
+    /// `cover` or `transit`.
+    pub fn name(self) -> &'static str {
+        match self {
+            WaypointKind::Cover => "cover",
+            WaypointKind::Transit => "transit",
+        }
+    }
 }
 
 impl Waypoint {
@@ -61,7 +86,55 @@ fn round(v: f64, scale: f64) -> f64 {
 /// let turns = waypoints(&walk, 2, &meta, WaypointMode::Turns);
 /// assert_eq!(turns.len(), 3); // start, the corner, the end
 /// ```
+/// Every waypoint is [`WaypointKind::Cover`]; [`plan_waypoints`] tells a plan's cover
+/// and transit apart.
 pub fn waypoints(cells: &[Cell], rows: u32, meta: &MapMeta, mode: WaypointMode) -> Vec<Waypoint> {
+    waypoints_with(cells, &[], rows, meta, mode)
+}
+
+/// The waypoints of a plan on `grid`, each with its [`WaypointKind`]: a waypoint is
+/// `cover` when some cell of the walk after the previous waypoint, up to it, is a cover
+/// cell ([`crate::Plan::cover_flags`]); the start is `cover` when it is a cell to cover.
+///
+/// ```
+/// use boustro::{Cell, Grid, PlanOptions, Zones, plan_with_zones};
+/// use boustro::output::{plan_waypoints, WaypointKind, WaypointMode};
+/// use boustro::robot::MapMeta;
+/// let grid = Grid::from_ascii("....").unwrap();
+/// // cover the right half from the left end: two transit waypoints, then cover
+/// let zones = Zones { region: Some(vec![false, false, true, true]), ..Zones::default() };
+/// let p = plan_with_zones(&grid, Cell::new(0, 0), "best", &PlanOptions::default(), &zones).unwrap();
+/// let w = plan_waypoints(&grid, &p, &MapMeta::new(1.0, [0.0; 3]), WaypointMode::All);
+/// let kinds: Vec<_> = w.iter().map(|w| w.kind).collect();
+/// use WaypointKind::{Cover, Transit};
+/// assert_eq!(kinds, [Transit, Transit, Cover, Cover]);
+/// ```
+pub fn plan_waypoints(
+    grid: &boustro_grid::Grid,
+    plan: &crate::Plan,
+    meta: &MapMeta,
+    mode: WaypointMode,
+) -> Vec<Waypoint> {
+    waypoints_with(
+        &plan.path.cells,
+        &plan.cover_flags(grid),
+        grid.rows(),
+        meta,
+        mode,
+    )
+}
+
+/// [`waypoints`] with the cover flags of the cells (`cover[k]` for `cells[k]`; empty:
+/// all cover).
+pub(crate) fn waypoints_with(
+    cells: &[Cell],
+    cover: &[bool],
+    rows: u32,
+    meta: &MapMeta,
+    mode: WaypointMode,
+) -> Vec<Waypoint> {
+    let covers = |k: usize| cover.is_empty() || cover.get(k) == Some(&true);
+    let mut since_last = false;
     let heading = |i: usize| -> Option<Heading> {
         let (a, b) = (cells.get(i)?, cells.get(i + 1)?);
         Heading::between(*a, *b)
@@ -71,9 +144,15 @@ pub fn waypoints(cells: &[Cell], rows: u32, meta: &MapMeta, mode: WaypointMode) 
     for (i, &c) in cells.iter().enumerate() {
         let leaving = heading(i);
         let arriving = i.checked_sub(1).and_then(heading);
+        since_last |= covers(i);
         if mode == WaypointMode::Turns && i > 0 && i + 1 < cells.len() && leaving == arriving {
             continue;
         }
+        let kind = if std::mem::take(&mut since_last) {
+            WaypointKind::Cover
+        } else {
+            WaypointKind::Transit
+        };
         let grid_yaw = match leaving.or(arriving) {
             Some(h) => h.yaw(),
             None => last_yaw,
@@ -84,23 +163,25 @@ pub fn waypoints(cells: &[Cell], rows: u32, meta: &MapMeta, mode: WaypointMode) 
             x: round(x, 1e6),
             y: round(y, 1e6),
             yaw: meta.map_yaw(grid_yaw),
+            kind,
         });
     }
     out
 }
 
-/// Waypoints as CSV with a header line `x,y,yaw` (metres, metres, radians).
+/// Waypoints as CSV with a header line `x,y,yaw,kind` (metres, metres, radians,
+/// `cover` or `transit`).
 ///
 /// ```
-/// use boustro::output::{waypoints_csv, Waypoint};
-/// let csv = waypoints_csv(&[Waypoint { x: 1.0, y: -2.5, yaw: 0.5 }]);
-/// assert_eq!(csv, "x,y,yaw\n1.000000,-2.500000,0.500000000\n");
+/// use boustro::output::{waypoints_csv, Waypoint, WaypointKind};
+/// let csv = waypoints_csv(&[Waypoint { x: 1.0, y: -2.5, yaw: 0.5, kind: WaypointKind::Transit }]);
+/// assert_eq!(csv, "x,y,yaw,kind\n1.000000,-2.500000,0.500000000,transit\n");
 /// ```
 pub fn waypoints_csv(wps: &[Waypoint]) -> String {
-    let mut s = String::with_capacity(32 * (wps.len() + 1));
-    s.push_str("x,y,yaw\n");
+    let mut s = String::with_capacity(40 * (wps.len() + 1));
+    s.push_str("x,y,yaw,kind\n");
     for w in wps {
-        let _ = writeln!(s, "{:.6},{:.6},{:.9}", w.x, w.y, w.yaw);
+        let _ = writeln!(s, "{:.6},{:.6},{:.9},{}", w.x, w.y, w.yaw, w.kind.name());
     }
     s
 }
@@ -112,7 +193,7 @@ pub fn waypoints_csv(wps: &[Waypoint]) -> String {
 ///
 /// ```
 /// use boustro::output::{ros_path_yaml, Waypoint};
-/// let y = ros_path_yaml(&[Waypoint { x: 1.0, y: 2.0, yaw: std::f64::consts::PI }], "map");
+/// let y = ros_path_yaml(&[Waypoint { x: 1.0, y: 2.0, yaw: std::f64::consts::PI, kind: Default::default() }], "map");
 /// assert!(y.starts_with("header:\n  stamp:\n    sec: 0\n    nanosec: 0\n  frame_id: map\nposes:\n"));
 /// assert!(y.contains("      position:\n        x: 1.000000\n        y: 2.000000\n        z: 0.0\n"));
 /// assert!(y.contains("        z: 1.000000000\n        w: 0.000000000\n"));
@@ -161,7 +242,7 @@ fn yaml_scalar(text: &str) -> String {
 ///
 /// ```
 /// use boustro::output::{path_geojson, Waypoint};
-/// let g = path_geojson(&[Waypoint { x: 0.0, y: 0.0, yaw: 0.0 }, Waypoint { x: 1.5, y: 0.0, yaw: 0.0 }]);
+/// let g = path_geojson(&[Waypoint { x: 0.0, y: 0.0, yaw: 0.0, kind: Default::default() }, Waypoint { x: 1.5, y: 0.0, yaw: 0.0, kind: Default::default() }]);
 /// let v: serde_json::Value = serde_json::from_str(&g).unwrap();
 /// assert_eq!(v["geometry"]["type"], "LineString");
 /// assert_eq!(v["geometry"]["coordinates"][1], serde_json::json!([1.5, 0.0]));

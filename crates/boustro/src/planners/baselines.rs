@@ -97,6 +97,9 @@ impl Planner for Baseline {
     fn description(&self) -> &'static str {
         self.description
     }
+    fn legal_steps(&self) -> bool {
+        self.policy != TransitionPolicy::Straight
+    }
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
         let prep = Prepared::new(grid, start)?;
         let t = Instant::now();

@@ -29,33 +29,66 @@ impl Planner for Best {
     }
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
+        self.plan_in(grid, start, None, opts)
+    }
+
+    /// One tour search over the cells to cover, crossing the others in transit.
+    fn plan_targets(
+        &self,
+        grid: &Grid,
+        start: Cell,
+        targets: &[bool],
+        opts: &PlanOptions,
+    ) -> Result<Plan, PlanError> {
+        self.plan_in(grid, start, Some(targets), opts)
+    }
+}
+
+impl Best {
+    fn plan_in(
+        &self,
+        grid: &Grid,
+        start: Cell,
+        targets: Option<&[bool]>,
+        opts: &PlanOptions,
+    ) -> Result<Plan, PlanError> {
         check_start(grid, start)?;
         // the paper's plan first: the floor, and its segments and unreachable cells are
         // ours too
         let t0 = Instant::now();
+        let paper = match targets {
+            None => super::Paper.plan(grid, start, opts)?,
+            Some(t) => super::Paper.plan_targets(grid, start, t, opts)?,
+        };
         let Plan {
             path: paper_path,
             segments,
             unreachable,
             unreachable_segments,
             ..
-        } = super::Paper.plan(grid, start, opts)?;
+        } = paper;
         let paper_time = t0.elapsed();
-        let mut reach: Vec<bool> = (0..grid.len()).map(|i| grid.is_free_index(i)).collect();
-        for &c in &unreachable {
-            reach[grid.index(c)] = false;
-        }
+        let reach: Vec<bool> = if targets.is_some() {
+            reachable(grid, start)
+        } else {
+            let mut reach: Vec<bool> = (0..grid.len()).map(|i| grid.is_free_index(i)).collect();
+            for &c in &unreachable {
+                reach[grid.index(c)] = false;
+            }
+            reach
+        };
         let decompose_time = t0.elapsed() - paper_time;
 
         let t1 = Instant::now();
         let reference = reference_of(&paper_path.cells);
-        let mut walks = candidates(grid, &reach, start, &tour_options(opts), Some(reference));
+        let tour = tour_options(opts);
+        let mut walks = candidates(grid, &reach, targets, start, &tour, Some(reference));
         walks.push(paper_path.cells);
         let cells = choose(walks, Some(reference), opts.turn_weight);
         let sequence_time = t1.elapsed() + paper_time;
 
         let t2 = Instant::now();
-        let path = to_path(grid, &segments, start, &cells, opts);
+        let path = to_path(grid, &segments, start, &cells, opts, targets);
         // no sweep order: the walk is a sequence of cover runs and shortest-path
         // transitions, which its legs record
         let order = Order::default();
@@ -74,11 +107,10 @@ impl Planner for Best {
                 sequence: sequence_time,
                 transitions,
             },
+            zones: Default::default(),
         })
     }
-}
 
-impl Best {
     /// The (length, turns) of every candidate walk the planner chooses from, the
     /// paper's plan last, in the order [`Planner::plan`] considers them: for studying the
     /// choice (the `best` tests print them), not a stable interface.
@@ -93,7 +125,14 @@ impl Best {
         let reach = reachable(grid, start);
         let paper = super::Paper.plan(grid, start, opts)?.path.cells;
         let reference = reference_of(&paper);
-        let mut walks = candidates(grid, &reach, start, &tour_options(opts), Some(reference));
+        let mut walks = candidates(
+            grid,
+            &reach,
+            None,
+            start,
+            &tour_options(opts),
+            Some(reference),
+        );
         walks.push(paper);
         Ok(walks.iter().map(|w| score(w)).collect())
     }
@@ -106,6 +145,7 @@ fn tour_options(opts: &PlanOptions) -> TourOptions {
         return_home: opts.return_home,
         effort: opts.effort,
         turn_weight: opts.turn_weight,
+        end: opts.end,
     }
 }
 
@@ -115,23 +155,27 @@ fn reference_of(cells: &[Cell]) -> Reference {
     Reference { length, turns }
 }
 
-/// The walk as a [`CoveragePath`]: each maximal run of steps into new cells is a sweep
-/// leg (labelled with the row segment of its first new cell), each maximal run of steps
-/// over covered cells a transition leg (a shortest walk).
+/// The walk as a [`CoveragePath`]: each maximal run of steps into new cells to cover is
+/// a sweep leg (labelled with the row segment of its first new cell), each maximal run
+/// of other steps a transition leg (a shortest walk).
 fn to_path(
     grid: &Grid,
     segments: &Segments,
     start: Cell,
     cells: &[Cell],
     opts: &PlanOptions,
+    targets: Option<&[bool]>,
 ) -> CoveragePath {
     let mut path = CoveragePath::new(start, opts.connectivity);
     let mut seen = vec![false; grid.len()];
     seen[grid.index(start)] = true;
-    // new_step[k]: the step into cells[k] enters a new cell (k >= 1)
+    // new_step[k]: the step into cells[k] enters a new cell to cover (k >= 1)
     let new_step: Vec<bool> = cells
         .iter()
-        .map(|&c| !std::mem::replace(&mut seen[grid.index(c)], true))
+        .map(|&c| {
+            let i = grid.index(c);
+            !std::mem::replace(&mut seen[i], true) && targets.is_none_or(|t| t[i])
+        })
         .collect();
     let n = cells.len();
     if n <= 1 {

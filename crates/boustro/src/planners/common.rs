@@ -106,7 +106,7 @@ impl Prepared {
             policy,
             opts.connectivity,
             opts.heuristic,
-            opts.return_home,
+            opts.goal(start),
         )?;
         let transitions = t.elapsed();
         // segments are in row-major order and so are their cells
@@ -135,6 +135,7 @@ impl Prepared {
                 sequence: sequence_time,
                 transitions,
             },
+            zones: Default::default(),
         })
     }
 }

@@ -1,0 +1,206 @@
+//! Zones and poses on the command line: `--region`, `--keepout`, `--stay-inside`,
+//! `--start-pose`, `--end-pose` and `--end`, read onto the planned grid.
+
+use crate::robot::Prepared;
+use anyhow::{Result, bail};
+use boustro::robot::zones::{CellMask, ZoneKind, load_zone};
+use boustro::{Cell, Grid, Zones};
+use std::path::{Path, PathBuf};
+
+/// Options of `plan` and `resume` for what to cover and where to start and end.
+#[derive(clap::Args, Debug, Default, Clone)]
+#[command(next_help_heading = "Zones and poses")]
+pub struct ZoneArgs {
+    /// Cover only this area: GeoJSON (Polygon or MultiPolygon in map-frame metres, holes
+    /// allowed), a ROS YAML + PGM mask, or an image of the map's size; marked cells are
+    /// those a map would call occupied (black). A planned cell is in the region when all
+    /// its map cells are.
+    #[arg(long, value_name = "FILE")]
+    pub region: Option<PathBuf>,
+    /// Never enter this area, not even in transit: a Nav2 keep-out mask (ROS YAML + PGM,
+    /// resampled conservatively), an image of the map's size, or GeoJSON polygons. A
+    /// planned cell touching a forbidden map cell is forbidden. May be given more than
+    /// once.
+    #[arg(long, value_name = "FILE")]
+    pub keepout: Vec<PathBuf>,
+    /// With --region: transit stays inside the region too.
+    #[arg(long, requires = "region")]
+    pub stay_inside: bool,
+    /// Start at the map-frame position X,Y (metres): the planned cell holding it, or the
+    /// nearest free one within one tool width.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, conflicts_with = "start")]
+    pub start_pose: Option<(f64, f64)>,
+    /// End at the map-frame position X,Y (a dock), chosen like --start-pose; `best` plans
+    /// the way there with the rest of the walk.
+    #[arg(long, value_name = "X,Y", value_parser = parse_point, conflicts_with_all = ["end", "return_home"])]
+    pub end_pose: Option<(f64, f64)>,
+    /// End at the planned cell ROW,COL.
+    #[arg(long, value_name = "ROW,COL", value_parser = crate::parse_cell, conflicts_with = "return_home")]
+    pub end: Option<Cell>,
+}
+
+impl ZoneArgs {
+    /// The zone files read, with their flags (inputs that no output may overwrite).
+    pub fn inputs(&self) -> Vec<(String, PathBuf)> {
+        let mut v: Vec<(String, PathBuf)> = self
+            .region
+            .iter()
+            .map(|p| (format!("the --region file {}", p.display()), p.clone()))
+            .collect();
+        v.extend(
+            self.keepout
+                .iter()
+                .map(|p| (format!("the --keepout file {}", p.display()), p.clone())),
+        );
+        v
+    }
+
+    /// Read the zone files onto the planned grid of `p`.
+    pub fn zones(&self, p: &Prepared) -> Result<Zones> {
+        let read = |path: &Path, kind: ZoneKind| -> Result<Vec<bool>> {
+            let fine = load_zone(
+                path,
+                kind,
+                p.fine.grid.rows(),
+                p.fine.grid.cols(),
+                p.fine.meta.as_ref(),
+            )?;
+            Ok(on_planned(&fine, kind, p).as_slice().to_vec())
+        };
+        let region = match &self.region {
+            Some(path) => {
+                let r = read(path, ZoneKind::Region)?;
+                if !r.iter().any(|&m| m) {
+                    bail!(
+                        "{}: the region holds no whole planned cell (expected a region at least one tool footprint wide)",
+                        path.display()
+                    );
+                }
+                Some(r)
+            }
+            None => None,
+        };
+        let mut keepout: Option<Vec<bool>> = None;
+        for path in &self.keepout {
+            let k = read(path, ZoneKind::Keepout)?;
+            keepout = Some(match keepout {
+                None => k,
+                Some(mut all) => {
+                    for (a, b) in all.iter_mut().zip(k) {
+                        *a |= b;
+                    }
+                    all
+                }
+            });
+        }
+        Ok(Zones {
+            region,
+            keepout,
+            stay_inside: self.stay_inside,
+        })
+    }
+
+    /// The end cell asked for (`--end` or `--end-pose`), if any.
+    pub fn end_cell(&self, p: &Prepared, zones: &Zones, map: &Path) -> Result<Option<Cell>> {
+        match (self.end, self.end_pose) {
+            (Some(c), _) => Ok(Some(c)),
+            (None, Some((x, y))) => pose_cell(p, zones, x, y, "--end-pose", map).map(Some),
+            (None, None) => Ok(None),
+        }
+    }
+}
+
+/// The mask on the planned grid: the same cells without a reduction.
+fn on_planned(fine: &CellMask, kind: ZoneKind, p: &Prepared) -> CellMask {
+    match &p.reduced {
+        Some(r) => fine.on_planned(kind, r),
+        None => fine.clone(),
+    }
+}
+
+/// `X,Y` in metres.
+fn parse_point(text: &str) -> Result<(f64, f64), String> {
+    let err =
+        || format!("{text:?} is not a position (expected X,Y in metres, for example 1.5,-0.25)");
+    let (x, y) = text.split_once(',').ok_or_else(err)?;
+    let x: f64 = x.trim().parse().map_err(|_| err())?;
+    let y: f64 = y.trim().parse().map_err(|_| err())?;
+    if x.is_finite() && y.is_finite() {
+        Ok((x, y))
+    } else {
+        Err(err())
+    }
+}
+
+/// The planned cell for a map-frame position: the cell holding it if the robot may be
+/// there, else the nearest such cell whose centre is within one tool width (one planned
+/// cell). Errors: no map frame, off the map, inside an obstacle of the map, or no
+/// allowed planned cell near enough.
+pub fn pose_cell(
+    p: &Prepared,
+    zones: &Zones,
+    x: f64,
+    y: f64,
+    flag: &str,
+    map: &Path,
+) -> Result<Cell> {
+    let (Some(fine_meta), Some(meta)) = (p.fine.meta, p.meta()) else {
+        bail!(
+            "{}: {flag} needs map coordinates, but this {} map has no resolution (give --resolution METERS, or a cell with --start/--end)",
+            map.display(),
+            p.fine.format.name()
+        );
+    };
+    let fine = &p.fine.grid;
+    let Some(fc) = fine_meta.cell_at(fine.rows(), fine.cols(), x, y) else {
+        bail!(
+            "{}: {flag} {x},{y} is off the map (expected a position inside the map's {:.3} x {:.3} m)",
+            map.display(),
+            fine.cols() as f64 * fine_meta.resolution_m,
+            fine.rows() as f64 * fine_meta.resolution_m
+        );
+    };
+    if !fine.is_free(fc) {
+        bail!(
+            "{}: {flag} {x},{y} is inside an obstacle (map cell {fc}; expected a position in free space)",
+            map.display()
+        );
+    }
+    let grid: &Grid = p.grid();
+    let rules = zones.rules(None);
+    let ok = |c: Cell| grid.is_free(c) && rules.allows(grid.index(c));
+    let here = meta.cell_at(grid.rows(), grid.cols(), x, y);
+    if let Some(c) = here
+        && ok(c)
+    {
+        return Ok(c);
+    }
+    // the nearest allowed planned cell within one tool width (one planned cell)
+    let res = meta.resolution_m;
+    let centre = here.unwrap_or(Cell::new(0, 0));
+    let mut best: Option<(f64, Cell)> = None;
+    for dr in -2i64..=2 {
+        for dc in -2i64..=2 {
+            let (r, c) = (centre.row as i64 + dr, centre.col as i64 + dc);
+            if r < 0 || c < 0 || r >= grid.rows() as i64 || c >= grid.cols() as i64 {
+                continue;
+            }
+            let cell = Cell::new(r as u32, c as u32);
+            if !ok(cell) {
+                continue;
+            }
+            let (cx, cy) = meta.cell_centre(grid.rows(), cell);
+            let d = ((cx - x).powi(2) + (cy - y).powi(2)).sqrt();
+            if d <= res + 1e-9 && best.is_none_or(|(bd, _)| d < bd) {
+                best = Some((d, cell));
+            }
+        }
+    }
+    match best {
+        Some((_, c)) => Ok(c),
+        None => bail!(
+            "{}: {flag} {x},{y} has no free planned cell within one tool width ({res} m) outside the keep-out (expected a position the robot's footprint fits at)",
+            map.display()
+        ),
+    }
+}
