@@ -8,6 +8,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 mod batch_load;
+mod resume_study;
 mod scaling;
 
 /// Project automation for Boustro.
@@ -47,6 +48,10 @@ enum Command {
     /// Run `boustro batch` over 10 000 small maps, three 1000x1000 ones and 20 bad files;
     /// check every plan and error line; write docs/batch-load.md. Takes minutes; not in CI.
     BatchLoad,
+    /// Resume an interrupted plan (stopped halfway, new obstacles ahead) on random and
+    /// rooms maps up to 1000x1000, against a fresh plan and a replay of the old walk;
+    /// write docs/resume.md. Takes about a minute; not in CI.
+    Resume,
     /// One measured plan, for `scaling` (prints one line; run in a child process).
     #[command(hide = true)]
     ScalingRun {
@@ -132,6 +137,12 @@ fn run(cli: Cli) -> Result<()> {
             std::fs::write(root.join("docs/batch-load.md"), &doc)?;
             print!("{doc}");
             eprintln!("wrote docs/batch-load.md");
+        }
+        Command::Resume => {
+            let doc = resume_study::run()?;
+            std::fs::write(root.join("docs/resume.md"), &doc)?;
+            print!("{doc}");
+            eprintln!("wrote docs/resume.md");
         }
         Command::ScalingRun { case, planner } => {
             println!(

@@ -64,5 +64,5 @@ pub use plan::{
     default_start, plan, plan_default,
 };
 pub use planners::{DEFAULT_PLANNER, planner, planners};
-pub use task::{Zones, plan_with_zones};
+pub use task::{Leftover, Replan, Zones, plan_with_zones, replan};
 pub use walk::{TransitionPolicy, build_walk};

@@ -308,16 +308,19 @@ pub trait Planner: Sync + std::fmt::Debug {
     }
 
     /// Plan a walk from `start` covering the cells `targets` marks (row-major) that the
-    /// start reaches, crossing the other free cells in transit only. By default the
-    /// targets' connected parts are covered one after another, nearest first, each by
-    /// [`Planner::plan`] on that part alone.
+    /// start reaches, crossing the other free cells in transit only; `hint`, an order
+    /// of first visits a planner may start from (the rest of an interrupted plan). By
+    /// default the targets' connected parts are covered one after another, nearest
+    /// first, each by [`Planner::plan`] on that part alone, and the hint is not used.
     fn plan_targets(
         &self,
         grid: &Grid,
         start: Cell,
         targets: &[bool],
+        hint: Option<&[Cell]>,
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
+        let _ = hint;
         crate::task::by_parts(self, grid, start, targets, opts)
     }
 }

@@ -105,6 +105,18 @@ pub fn plan_with_zones(
     opts: &PlanOptions,
     zones: &Zones,
 ) -> Result<Plan, PlanError> {
+    plan_zones(grid, start, name, opts, zones, None)
+}
+
+/// [`plan_with_zones`] with a first-visit order to start from (used with a region).
+fn plan_zones(
+    grid: &Grid,
+    start: Cell,
+    name: &str,
+    opts: &PlanOptions,
+    zones: &Zones,
+    hint: Option<&[Cell]>,
+) -> Result<Plan, PlanError> {
     let p = crate::plan::planner_named(name)?;
     zones.check(grid)?;
     if zones.keepout.is_some() && !p.legal_steps() {
@@ -134,7 +146,7 @@ pub fn plan_with_zones(
             let targets: Vec<bool> = (0..g.len())
                 .map(|i| region[i] && g.is_free_index(i))
                 .collect();
-            let mut plan = p.plan_targets(&g, start, &targets, opts)?;
+            let mut plan = p.plan_targets(&g, start, &targets, hint, opts)?;
             plan.unreachable = (0..g.len())
                 .filter(|&i| targets[i] && !reach[i])
                 .map(|i| g.cell(i))
@@ -349,4 +361,118 @@ fn nearest(grid: &Grid, from: Cell, want: impl Fn(usize) -> bool) -> Option<Cell
         }
     }
     None
+}
+
+/// A plan over what an interrupted plan left, and what changed since.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Replan {
+    /// The new plan: it covers the cells still to cover that the robot can reach.
+    pub plan: Plan,
+    /// Cells that were still to cover and are free on the (new) map.
+    pub remaining: usize,
+    /// Cells still to cover that the new map blocks (new obstacles), row-major.
+    pub newly_blocked: Vec<Cell>,
+}
+
+/// What an interrupted plan leaves: masks row-major over the map.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leftover<'a> {
+    /// The cells the earlier plan covers (its cover waypoints).
+    pub to_cover: &'a [bool],
+    /// The cells covered before the interruption.
+    pub covered: &'a [bool],
+    /// The earlier walk from where it stopped on (may be empty): `best` starts its
+    /// search from this order too, so the rest is never much worse than replaying it.
+    pub ahead: &'a [Cell],
+}
+
+/// Plan the rest of an interrupted coverage: the cells of `left.to_cover` not in
+/// `left.covered`, on `grid` (the map now, maybe with new obstacles), from `start`
+/// (where the robot is), under `zones` (whose region, if any, further limits what is
+/// covered). Cells still to cover that are now blocked are reported in
+/// [`Replan::newly_blocked`]; free ones the robot can no longer reach in
+/// [`Plan::unreachable`].
+///
+/// ```
+/// use boustro::{Cell, Grid, Leftover, PlanOptions, Zones, plan_default, replan};
+/// let grid = Grid::from_ascii("....\n....\n....").unwrap();
+/// let first = plan_default(&grid, Cell::new(0, 0), &PlanOptions::default()).unwrap();
+/// // the robot drove half of the walk, then a box appeared on the last row
+/// let half = first.path.cells.len() / 2;
+/// let mut covered = vec![false; grid.len()];
+/// for c in &first.path.cells[..half] {
+///     covered[grid.index(*c)] = true;
+/// }
+/// let mut now = grid.clone();
+/// now.set_free(Cell::new(2, 3), false);
+/// let to_cover = vec![true; grid.len()];
+/// let here = first.path.cells[half - 1];
+/// let left = Leftover { to_cover: &to_cover, covered: &covered, ahead: &first.path.cells[half..] };
+/// let r = replan(&now, &left, here, "best", &PlanOptions::default(), &Zones::default()).unwrap();
+/// assert_eq!(r.plan.path.start, here);
+/// let v = boustro::metrics::validate_with(&now, &r.plan.path, r.plan.length(), &r.plan.rules());
+/// assert!(v.is_valid(), "{}", v.summary());
+/// assert_eq!(r.newly_blocked.len(), usize::from(!covered[grid.index(Cell::new(2, 3))]));
+/// ```
+pub fn replan(
+    grid: &Grid,
+    left: &Leftover<'_>,
+    start: Cell,
+    name: &str,
+    opts: &PlanOptions,
+    zones: &Zones,
+) -> Result<Replan, PlanError> {
+    let (to_cover, covered) = (left.to_cover, left.covered);
+    for (what, m) in [("to-cover", to_cover), ("covered", covered)] {
+        if m.len() != grid.len() {
+            return Err(PlanError::MaskSize {
+                what,
+                len: m.len(),
+                cells: grid.len(),
+            });
+        }
+    }
+    zones.check(grid)?;
+    let still = |i: usize| to_cover[i] && !covered[i] && zones.region.as_ref().is_none_or(|r| r[i]);
+    let newly_blocked: Vec<Cell> = (0..grid.len())
+        .filter(|&i| still(i) && !grid.is_free_index(i))
+        .map(|i| grid.cell(i))
+        .collect();
+    let region: Vec<bool> = (0..grid.len())
+        .map(|i| still(i) && grid.is_free_index(i))
+        .collect();
+    let hint = Some(left.ahead);
+    let remaining = region.iter().filter(|&&b| b).count();
+    // transit may cross covered cells; with `stay_inside`, only the user's region's
+    let inside = zones.stay_inside.then_some(zones.region.as_ref()).flatten();
+    let rest = Zones {
+        region: Some(region),
+        keepout: zones.keepout.clone(),
+        stay_inside: false,
+    };
+    let plan = match inside {
+        None => plan_zones(grid, start, name, opts, &rest, hint)?,
+        Some(r) => {
+            let mut g = grid.clone();
+            for i in (0..grid.len()).filter(|&i| !r[i]) {
+                g.set_free(grid.cell(i), false);
+            }
+            let mut plan = plan_zones(&g, start, name, opts, &rest, hint)?;
+            // checked on the map as it is, the cells outside the region are kept out
+            let mut keepout = rest
+                .keepout
+                .clone()
+                .unwrap_or_else(|| vec![false; grid.len()]);
+            for (k, &inside) in keepout.iter_mut().zip(r) {
+                *k |= !inside;
+            }
+            plan.zones.keepout = Some(keepout);
+            plan
+        }
+    };
+    Ok(Replan {
+        plan,
+        remaining,
+        newly_blocked,
+    })
 }

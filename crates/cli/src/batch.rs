@@ -105,6 +105,10 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
         if let Some(m) = meta.as_ref() {
             doc = doc.with_map(m, args.robot.waypoint_mode());
         }
+        // where `resume` finds the map again, as `plan` writes it
+        doc.map_file = std::path::absolute(map)
+            .ok()
+            .map(|p| p.display().to_string());
         files::write_atomic_with(out, |w| doc.write_json(w))?;
     }
     Ok(Done {

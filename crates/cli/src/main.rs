@@ -10,12 +10,21 @@ use boustro::output::{PlanDocument, SvgOptions, plan_svg};
 use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write as _;
+
+/// `println!` that ignores a closed stdout (`boustro plan ... | head` must not panic).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 mod batch;
 mod files;
+mod resume;
 mod robot;
 mod zones;
 
@@ -31,6 +40,12 @@ const EXAMPLES_PLAN: &str = "Examples:
 const EXAMPLES_BATCH: &str = "Examples:
   boustro batch maps/h1.map maps/h2.map maps/h3.map
   boustro batch maps/*.map --planner best --jobs 2 --out plans/";
+
+const EXAMPLES_RESUME: &str = "Examples:
+  boustro plan map.yaml --tool-size 0.3 --json plan.json --csv plan.csv
+  boustro resume plan.json --done 120 --tool-size 0.3 --json rest.json --csv rest.csv
+  boustro resume plan.json --done 120 --pose 1.2,-0.4 --map map-now.yaml --tool-size 0.3 --json rest.json
+  boustro resume plan.json --covered covered.pgm --at 10,4 --tool-size 0.3 --json rest.json";
 
 const EXAMPLES_ROUTE: &str = "Examples:
   boustro route maps/h3.map --from 0,0 --to 49,49
@@ -69,6 +84,10 @@ enum Command {
     /// Plan many maps in parallel: one JSON plan per map and a summary table.
     #[command(after_help = EXAMPLES_BATCH)]
     Batch(Box<batch::BatchArgs>),
+    /// Plan what is left of an interrupted plan, from where the robot is, on the map as
+    /// it is now.
+    #[command(after_help = EXAMPLES_RESUME)]
+    Resume(Box<resume::ResumeArgs>),
     /// List the planners.
     Planners,
 }
@@ -195,7 +214,7 @@ fn check_planner(name: &str) -> Result<()> {
     Ok(())
 }
 
-fn parse_effort(text: &str) -> Result<Effort, String> {
+pub(crate) fn parse_effort(text: &str) -> Result<Effort, String> {
     text.parse()
 }
 
@@ -293,9 +312,10 @@ fn run(cli: Cli) -> Result<()> {
         Command::Route(args) => cmd_route(args),
         Command::Stats { maps, max_cells } => cmd_stats(&maps, max_cells),
         Command::Batch(args) => batch::cmd_batch(*args),
+        Command::Resume(args) => resume::cmd_resume(*args),
         Command::Planners => {
             for p in boustro::planners() {
-                println!("{:<16} {}", p.name(), p.description());
+                out!("{:<16} {}", p.name(), p.description());
             }
             Ok(())
         }
@@ -379,31 +399,16 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         let report = Report::with_rules(grid, &plan.path, &plan.rules());
         let v = validate_with(grid, &plan.path, plan.length(), &plan.rules());
         let t1 = Instant::now();
-        if let Some(out) = &args.json {
-            let meta = prepared.meta();
-            let map_frame = meta.as_ref().map(|m| (m, args.robot.waypoint_mode()));
-            let mut doc = PlanDocument::measured(grid, &plan, report.clone(), &v);
-            if let Some((meta, mode)) = map_frame {
-                doc = doc.with_map(meta, mode);
-            }
-            files::write_atomic_with(out, |w| doc.write_json(w))?;
-        }
-        if let Some(out) = &args.svg {
-            let title = format!("{} — {} planner", map.display(), plan.planner);
-            files::write_atomic(
-                out,
-                plan_svg(
-                    grid,
-                    &plan,
-                    &SvgOptions {
-                        title: Some(title),
-                        ..SvgOptions::default()
-                    },
-                )
-                .as_bytes(),
-            )?;
-        }
-        robot::write_outputs(&prepared, &plan, &args.robot)?;
+        write_plan(
+            map,
+            &prepared,
+            &plan,
+            &report,
+            &v,
+            args.json.as_deref(),
+            args.svg.as_deref(),
+            &args.robot,
+        )?;
         let write_time = t1.elapsed();
         if args.verbose {
             let t = plan.timings;
@@ -467,8 +472,56 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     Ok(())
 }
 
-fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verdict: &str) {
-    println!(
+/// Write the plan's files: `--json`, `--svg` and the robot outputs (each atomically).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn write_plan(
+    map: &Path,
+    prepared: &robot::Prepared,
+    plan: &boustro::Plan,
+    report: &Report,
+    v: &boustro::metrics::Validation,
+    json: Option<&Path>,
+    svg: Option<&Path>,
+    robot_args: &robot::RobotArgs,
+) -> Result<()> {
+    let grid = prepared.grid();
+    if let Some(out) = json {
+        let mut doc = PlanDocument::measured(grid, plan, report.clone(), v);
+        if let Some(meta) = prepared.meta() {
+            doc = doc.with_map(&meta, robot_args.waypoint_mode());
+        }
+        // where `resume` finds the map again
+        doc.map_file = std::path::absolute(map)
+            .ok()
+            .map(|p| p.display().to_string());
+        files::write_atomic_with(out, |w| doc.write_json(w))?;
+    }
+    if let Some(out) = svg {
+        let title = format!("{} — {} planner", map.display(), plan.planner);
+        files::write_atomic(
+            out,
+            plan_svg(
+                grid,
+                plan,
+                &SvgOptions {
+                    title: Some(title),
+                    ..SvgOptions::default()
+                },
+            )
+            .as_bytes(),
+        )?;
+    }
+    robot::write_outputs(prepared, plan, robot_args)
+}
+
+pub(crate) fn print_summary(
+    map: &Path,
+    grid: &Grid,
+    plan: &boustro::Plan,
+    m: &Report,
+    verdict: &str,
+) {
+    out!(
         "map         {} ({} x {}, {} free, {} obstacle)",
         map.display(),
         grid.rows(),
@@ -476,28 +529,33 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
         grid.free_count(),
         grid.obstacle_count()
     );
-    println!(
+    out!(
         "planner     {} ({}-connected), start {}",
-        plan.planner, plan.path.connectivity, plan.path.start
+        plan.planner,
+        plan.path.connectivity,
+        plan.path.start
     );
     // planners that sweep the paper's segments report them and their transitions;
     // the others (best) their legs: cover runs and shortest-path transitions
     let sweeps_segments = !plan.order.visits.is_empty();
     if sweeps_segments {
-        println!(
+        out!(
             "segments    {} ({} swept, {} unreachable)",
             plan.segments.len(),
             m.cells,
             plan.unreachable_segments.len()
         );
     }
-    println!(
+    out!(
         "length      {:.3} over {} steps; lower bound {} (length / lower bound {:.3})",
-        m.total_path, m.steps, m.lower_bound, m.length_over_lower_bound
+        m.total_path,
+        m.steps,
+        m.lower_bound,
+        m.length_over_lower_bound
     );
     let t = m.transitions;
     if sweeps_segments {
-        println!(
+        out!(
             "transitions {} adjacent, {} direct, {} A*{}",
             t.adjacent,
             t.direct,
@@ -510,7 +568,7 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
         );
     } else {
         let legs = boustro::LegSummary::of(plan);
-        println!(
+        out!(
             "legs        {} cover runs ({} new cells, length {:.3}), {} shortest-path transitions (length {:.3})",
             legs.cover_runs,
             legs.cover_cells,
@@ -520,9 +578,9 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
         );
     }
     let (cover, transit) = plan.cover_and_transit_lengths(grid);
-    println!("cover       length {cover:.3}; transit length {transit:.3}");
+    out!("cover       length {cover:.3}; transit length {transit:.3}");
     if let Some(end) = plan.options.end.filter(|_| !plan.options.return_home) {
-        println!("end         {end}");
+        out!("end         {end}");
     }
     let z = &plan.zones;
     if !z.is_empty() {
@@ -548,31 +606,34 @@ fn print_summary(map: &Path, grid: &Grid, plan: &boustro::Plan, m: &Report, verd
         if let Some(n) = count(&z.keepout) {
             parts.push(format!("keep-out {n} free planned cells (never entered)"));
         }
-        println!("zones       {}", parts.join("; "));
+        out!("zones       {}", parts.join("; "));
     }
     let what = if z.region.is_some() {
         "region cells"
     } else {
         "free cells"
     };
-    println!(
+    out!(
         "coverage    {:.2} % of {} reachable {what}; {} revisits, {} turns",
-        m.coverage_pct, m.reachable_cells, m.revisits, m.turns
+        m.coverage_pct,
+        m.reachable_cells,
+        m.revisits,
+        m.turns
     );
     if !plan.unreachable.is_empty() {
-        println!(
+        out!(
             "unreachable {} {what} cannot be reached from the start",
             plan.unreachable.len()
         );
     }
-    println!(
+    out!(
         "paper       coverage density {:.2} %, A* rate {:.2} %, avg cell length {:.2}, path efficiency {:.3}",
         m.coverage_density_pct,
         m.astar_transition_rate_pct,
         m.average_cell_length,
         m.path_efficiency
     );
-    println!("validator   {verdict}");
+    out!("validator   {verdict}");
 }
 
 fn cmd_route(args: RouteArgs) -> Result<()> {
@@ -611,8 +672,8 @@ fn cmd_route(args: RouteArgs) -> Result<()> {
             args.to
         );
     };
-    println!("length {}", route.length.to_f64());
-    println!("cells {}", route.cells.len());
+    out!("length {}", route.length.to_f64());
+    out!("cells {}", route.cells.len());
     if let Some(out) = &args.json {
         let doc = serde_json::json!({
             "from": args.from,
@@ -632,17 +693,17 @@ fn cmd_stats(maps: &[PathBuf], max_cells: u64) -> Result<()> {
         let segments = boustro::decompose::decompose(&grid);
         let comps = Components::new(&grid);
         let largest = comps.sizes().iter().max().copied().unwrap_or(0);
-        println!("map        {}", map.display());
-        println!(
+        out!("map        {}", map.display());
+        out!(
             "size       {} x {} ({} cells)",
             grid.rows(),
             grid.cols(),
             grid.len()
         );
-        println!("free       {}", grid.free_count());
-        println!("obstacle   {}", grid.obstacle_count());
-        println!("segments   {}", segments.len());
-        println!("components {} (largest {} cells)", comps.count(), largest);
+        out!("free       {}", grid.free_count());
+        out!("obstacle   {}", grid.obstacle_count());
+        out!("segments   {}", segments.len());
+        out!("components {} (largest {} cells)", comps.count(), largest);
     }
     Ok(())
 }

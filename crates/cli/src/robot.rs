@@ -355,7 +355,7 @@ pub fn print_summary(p: &Prepared, start: boustro::Cell) {
     } else {
         String::new()
     };
-    println!(
+    out!(
         "read        {read}: {} x {} cells{res}; {} free, {} occupied{unknown}",
         f.grid.rows(),
         f.grid.cols(),
@@ -382,7 +382,7 @@ pub fn print_summary(p: &Prepared, start: boustro::Cell) {
         } else {
             0.0
         };
-        println!(
+        out!(
             "reduction   {tool}; planned on {} x {} cells ({} free){}",
             r.grid.rows(),
             r.grid.cols(),
@@ -403,16 +403,20 @@ pub fn print_summary(p: &Prepared, start: boustro::Cell) {
                 format!("{} cells", r.fine_free),
             ),
         };
-        println!(
+        out!(
             "uncoverable {lost} of {total} free ({pct:.1} %, {} of {} map cells) lies in no free planned cell",
-            r.uncoverable, r.fine_free
+            r.uncoverable,
+            r.fine_free
         );
     }
     if let Some(m) = p.meta() {
         let (x, y) = m.cell_centre(p.grid().rows(), start);
-        println!(
+        out!(
             "map frame   {} m per planned cell, origin ({}, {}, {}); start at x {x:.3} m, y {y:.3} m",
-            m.resolution_m, m.origin[0], m.origin[1], m.origin[2]
+            m.resolution_m,
+            m.origin[0],
+            m.origin[1],
+            m.origin[2]
         );
     }
 }

@@ -119,7 +119,7 @@ fn on_planned(fine: &CellMask, kind: ZoneKind, p: &Prepared) -> CellMask {
 }
 
 /// `X,Y` in metres.
-fn parse_point(text: &str) -> Result<(f64, f64), String> {
+pub(crate) fn parse_point(text: &str) -> Result<(f64, f64), String> {
     let err =
         || format!("{text:?} is not a position (expected X,Y in metres, for example 1.5,-0.25)");
     let (x, y) = text.split_once(',').ok_or_else(err)?;

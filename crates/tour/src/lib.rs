@@ -179,8 +179,44 @@ pub fn cover_walk(grid: &Grid, start: Cell, opts: &TourOptions) -> Result<Vec<Ce
     {
         return Err(TourError::BadEnd { end });
     }
-    let walks = candidates(grid, &reach, None, start, opts, None);
+    let walks = candidates(grid, &Coverage::all(&reach), start, opts, None);
     Ok(choose(walks, None, opts.turn_weight))
+}
+
+/// What a walk is to cover, and where it may go: the cells it may enter (`reach`, those
+/// reachable from the start), those of them it must cover (`targets`; all of `reach`
+/// with `None`) and, optionally, an order to start the search from (`hint`: cells, in
+/// the order a walk should first enter them, such as the rest of an interrupted plan;
+/// cells not to cover are skipped, cells it misses are added). Masks are row-major over
+/// the grid.
+///
+/// ```
+/// use boustro_grid::{Cell, Grid, components::reachable};
+/// use boustro_tour::Coverage;
+/// let grid = Grid::from_ascii("...").unwrap();
+/// let reach = reachable(&grid, Cell::new(0, 0));
+/// let all = Coverage::all(&reach);
+/// assert!(all.targets.is_none() && all.hint.is_none());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coverage<'a> {
+    /// The cells the walk may enter.
+    pub reach: &'a [bool],
+    /// The cells to cover, if not all of `reach`.
+    pub targets: Option<&'a [bool]>,
+    /// A first-visit order to improve on, besides the engine's own constructions.
+    pub hint: Option<&'a [Cell]>,
+}
+
+impl<'a> Coverage<'a> {
+    /// Cover every cell of `reach`, with no hint.
+    pub fn all(reach: &'a [bool]) -> Self {
+        Coverage {
+            reach,
+            targets: None,
+            hint: None,
+        }
+    }
 }
 
 /// A walk to compare with: candidates longer than it are not chosen, and the engine
@@ -202,10 +238,9 @@ pub struct Reference {
 /// length units per turn), then the continuations fill in between; [`choose`] decides
 /// between the results with the user's `turn_weight`.
 ///
-/// `reach` marks the cells the walk may enter (those reachable from `start`, row-major);
-/// `targets`, if given, those of them to cover (the others are crossed in transit only;
-/// all of `reach` with `None`); `opts.end`, if given, must be one of `reach`.
-/// `reference`, a walk
+/// `cover` says which cells the walk may enter and which it covers (the others are
+/// crossed in transit only), and may give a first-visit order to improve on;
+/// `opts.end`, if given, must be one of `cover.reach`. `reference`, a walk
 /// to find fewer turns than (the engine bisects its turn cost where a continuation
 /// crosses the reference's turn count).
 ///
@@ -214,21 +249,22 @@ pub struct Reference {
 /// let grid = Grid::from_ascii("....\n.#..\n....").unwrap();
 /// let start = Cell::new(0, 0);
 /// let reach = reachable(&grid, start);
-/// let walks = boustro_tour::candidates(&grid, &reach, None, start, &Default::default(), None);
+/// let cover = boustro_tour::Coverage::all(&reach);
+/// let walks = boustro_tour::candidates(&grid, &cover, start, &Default::default(), None);
 /// assert!(!walks.is_empty());
 /// assert!(walks.iter().all(|w| w[0] == start && grid.free_cells().all(|c| w.contains(&c))));
 /// ```
 pub fn candidates(
     grid: &Grid,
-    reach: &[bool],
-    targets: Option<&[bool]>,
+    cover: &Coverage<'_>,
     start: Cell,
     opts: &TourOptions,
     reference: Option<Reference>,
 ) -> Vec<Vec<Cell>> {
     let paper_turns = reference.map_or(usize::MAX, |r| r.turns);
     let opts = &normalised(opts, start);
-    let board = &Board::with_targets(grid, reach, targets, opts.connectivity);
+    let targets = cover.targets;
+    let board = &Board::with_targets(grid, cover.reach, targets, opts.connectivity);
     let s = board.pos(start);
     let mut search = Search::new(board.free.len());
     let mut walks: Vec<Vec<Cell>> = Vec::new();
@@ -280,10 +316,21 @@ pub fn candidates(
                 walks.push(finish(board, w, s, opts, &mut search, false));
             }
         }
+        if let Some(h) = cover.hint {
+            let mut seq = first_visits(board, &hint_walk(board, h, s));
+            if let Some(e) = opts.end.filter(|_| !opts.return_home) {
+                let e = board.pos(e);
+                seq.retain(|&p| p != e);
+                seq.push(e);
+            }
+            let w = expand(board, &seq, &mut search);
+            walks.push(finish(board, w, s, opts, &mut search, false));
+        }
         return walks;
     }
+    let hint = cover.hint.map(|h| hint_walk(board, h, s));
     if tier == Tier::Quick {
-        quick(board, s, opts, &knobs, &mut search, &mut walks);
+        quick(board, s, opts, &knobs, hint, &mut search, &mut walks);
         return walks;
     }
     let rooms = greedy::Rooms::new(board, s);
@@ -291,10 +338,12 @@ pub fn candidates(
         .iter()
         .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), &mut search))
         .collect();
+    // (not last: the last row walk is also a low-turn fallback as it is)
+    rows.extend(hint);
     rows.push(sweep::walk(board, s, &mut search));
     let t_grid = grid.transposed();
     let t_start = Cell::new(start.col, start.row);
-    let t_reach = reachable(&t_grid, t_start);
+    let t_reach = transposed(cover.reach, grid.rows() as usize, grid.cols() as usize);
     let t_targets = targets.map(|t| transposed(t, grid.rows() as usize, grid.cols() as usize));
     let t_board = Board::with_targets(&t_grid, &t_reach, t_targets.as_deref(), opts.connectivity);
     let mut t_search = Search::new(t_board.free.len());
@@ -448,6 +497,7 @@ fn quick(
     s: usize,
     opts: &TourOptions,
     knobs: &[greedy::Knobs],
+    hint: Option<Vec<usize>>,
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {
@@ -493,6 +543,15 @@ fn quick(
         .collect();
     for w in built {
         walks.push(finish(board, w, s, opts, search, false));
+    }
+    // the hint's order, improved like the constructions (it is no walk: it jumps)
+    if let Some(h) = hint {
+        let mut ids = order_of(board, &m, &h, opts, false);
+        if descend_all {
+            tsp::improve(&mut m, &mut ids, closed, &base, 0);
+        }
+        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+        pool.push((tsp::objective(&mut m, &ids, 0), ids));
     }
     // the shortest construction (ties to the earlier)
     let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
@@ -732,6 +791,21 @@ fn order_of(
     ids
 }
 
+/// The start, the hint's cells to cover, then every cell to cover (the first visits of
+/// this sequence are the hint's order with the cells it misses at the end).
+fn hint_walk(board: &Board, hint: &[Cell], s: usize) -> Vec<usize> {
+    let rows = board.free.len() / board.w;
+    let mut w = vec![s];
+    w.extend(
+        hint.iter()
+            .filter(|c| (c.row as usize) + 2 < rows && (c.col as usize) + 2 < board.w)
+            .map(|&c| board.pos(c))
+            .filter(|&p| board.target[p]),
+    );
+    w.extend(board.cells().filter(|&p| board.target[p]));
+    w
+}
+
 /// The start of a walk, then the cells to cover in the order it first enters them.
 fn first_visits(board: &Board, walk: &[usize]) -> Vec<usize> {
     let mut seen = vec![false; board.free.len()];
@@ -899,10 +973,19 @@ mod tests {
                     connectivity: conn,
                     ..Default::default()
                 };
-                let walks = candidates(&grid, &reach, Some(&targets), start, &opts, None);
+                let walks = candidates(
+                    &grid,
+                    &Coverage {
+                        targets: Some(&targets),
+                        ..Coverage::all(&reach)
+                    },
+                    start,
+                    &opts,
+                    None,
+                );
                 assert!(!walks.is_empty());
                 let full = choose(
-                    candidates(&grid, &reach, None, start, &opts, None),
+                    candidates(&grid, &Coverage::all(&reach), start, &opts, None),
                     None,
                     0.0,
                 );
@@ -941,7 +1024,16 @@ mod tests {
                         end: Some(end),
                         ..Default::default()
                     };
-                    let walks = candidates(&grid, &reach, t, start, &opts, None);
+                    let walks = candidates(
+                        &grid,
+                        &Coverage {
+                            targets: t,
+                            ..Coverage::all(&reach)
+                        },
+                        start,
+                        &opts,
+                        None,
+                    );
                     for w in &walks {
                         assert_eq!((w[0], *w.last().unwrap()), (start, end), "{effort}");
                         assert!(legal(&grid, w, Connectivity::Eight));
@@ -955,7 +1047,20 @@ mod tests {
                     // the way to the end is planned with the rest: no longer than the
                     // open walk and the shortest way from its end appended
                     let open = TourOptions { end: None, ..opts };
-                    let o = choose(candidates(&grid, &reach, t, start, &open, None), None, 0.0);
+                    let o = choose(
+                        candidates(
+                            &grid,
+                            &Coverage {
+                                targets: t,
+                                ..Coverage::all(&reach)
+                            },
+                            start,
+                            &open,
+                            None,
+                        ),
+                        None,
+                        0.0,
+                    );
                     let mut tail =
                         Search::new(Board::new(&grid, &reach, Connectivity::Eight).free.len());
                     let b = Board::new(&grid, &reach, Connectivity::Eight);

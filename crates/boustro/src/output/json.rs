@@ -28,6 +28,83 @@ pub struct Unreachable {
     pub segments: Vec<u32>,
 }
 
+/// The zones of a plan as row runs of cells, `[row, first col, last col]` (inclusive).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ZoneRuns {
+    /// The region's cells; absent without a region.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region: Option<Vec<[u32; 3]>>,
+    /// The keep-out cells; absent without a keep-out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub keepout: Option<Vec<[u32; 3]>>,
+    /// Transit stays inside the region.
+    #[serde(default)]
+    pub stay_inside: bool,
+}
+
+impl ZoneRuns {
+    /// The runs of `zones` on `grid`; `None` when there are no zones.
+    pub fn of(grid: &Grid, zones: &crate::Zones) -> Option<ZoneRuns> {
+        if zones.is_empty() {
+            return None;
+        }
+        let runs = |m: &Vec<bool>| -> Vec<[u32; 3]> {
+            let cols = grid.cols() as usize;
+            let mut out = Vec::new();
+            for (r, line) in m.chunks(cols.max(1)).enumerate() {
+                let mut c = 0;
+                while c < line.len() {
+                    if !line[c] {
+                        c += 1;
+                        continue;
+                    }
+                    let c0 = c;
+                    while c < line.len() && line[c] {
+                        c += 1;
+                    }
+                    out.push([r as u32, c0 as u32, c as u32 - 1]);
+                }
+            }
+            out
+        };
+        Some(ZoneRuns {
+            region: zones.region.as_ref().map(runs),
+            keepout: zones.keepout.as_ref().map(runs),
+            stay_inside: zones.stay_inside,
+        })
+    }
+
+    /// The zones again, on a grid of `rows x cols` cells (runs outside it are ignored).
+    ///
+    /// ```
+    /// use boustro::{Grid, Zones, output::ZoneRuns};
+    /// let g = Grid::from_ascii("....\n....").unwrap();
+    /// let z = Zones { keepout: Some(vec![false, true, true, false, false, false, false, true]), ..Zones::default() };
+    /// let runs = ZoneRuns::of(&g, &z).unwrap();
+    /// assert_eq!(runs.keepout, Some(vec![[0, 1, 2], [1, 3, 3]]));
+    /// assert_eq!(runs.to_zones(2, 4), z);
+    /// ```
+    pub fn to_zones(&self, rows: u32, cols: u32) -> crate::Zones {
+        let mask = |runs: &Vec<[u32; 3]>| -> Vec<bool> {
+            let mut m = vec![false; rows as usize * cols as usize];
+            for &[r, a, b] in runs {
+                if r >= rows {
+                    continue;
+                }
+                for c in a..=b.min(cols.saturating_sub(1)) {
+                    m[r as usize * cols as usize + c as usize] = true;
+                }
+            }
+            m
+        };
+        crate::Zones {
+            region: self.region.as_ref().map(mask),
+            keepout: self.keepout.as_ref().map(mask),
+            stay_inside: self.stay_inside,
+        }
+    }
+}
+
 /// Runs of `true` as `[first, last]` index pairs.
 fn runs(flags: &[bool]) -> Vec<[usize; 2]> {
     let mut out: Vec<[usize; 2]> = Vec::new();
@@ -100,6 +177,14 @@ pub struct PlanDocument {
     /// another map ([`map_hash`]).
     #[serde(default)]
     pub map_hash: String,
+    /// The map file the plan was made from, as the command line read it (absolute), so
+    /// that `boustro resume` finds it; absent for plans made by the library.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map_file: Option<String>,
+    /// The zones the plan respected, so that a resumed plan respects them too; absent
+    /// for a plan without zones.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub zones: Option<ZoneRuns>,
     /// Walked length in cell units.
     pub length: f64,
     /// Every row segment of the map.
@@ -157,6 +242,8 @@ impl PlanDocument {
             path: plan.path.cells.clone(),
             cover: runs(&plan.cover_flags(grid)),
             map_hash: map_hash(grid),
+            map_file: None,
+            zones: ZoneRuns::of(grid, &plan.zones),
             length: plan.length(),
             segments: plan.segments.as_slice().to_vec(),
             order: plan

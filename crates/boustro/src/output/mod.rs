@@ -7,7 +7,9 @@ mod png;
 mod svg;
 mod waypoints;
 
-pub use json::{PlanDocument, Unreachable, VisitRecord, map_hash, plan_json, plan_json_with_map};
+pub use json::{
+    PlanDocument, Unreachable, VisitRecord, ZoneRuns, map_hash, plan_json, plan_json_with_map,
+};
 pub use png::{PngOptions, plan_png};
 pub use svg::{SvgOptions, plan_svg};
 pub use waypoints::{

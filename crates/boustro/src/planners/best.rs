@@ -12,7 +12,7 @@ use boustro_grid::components::reachable;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Grid};
 use boustro_sequence::Order;
-use boustro_tour::{Reference, TourOptions, candidates, choose, score};
+use boustro_tour::{Coverage, Reference, TourOptions, candidates, choose, score};
 use std::time::Instant;
 
 /// The best planner of the project (see the module documentation).
@@ -29,7 +29,7 @@ impl Planner for Best {
     }
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
-        self.plan_in(grid, start, None, opts)
+        self.plan_in(grid, start, None, None, opts)
     }
 
     /// One tour search over the cells to cover, crossing the others in transit.
@@ -38,9 +38,10 @@ impl Planner for Best {
         grid: &Grid,
         start: Cell,
         targets: &[bool],
+        hint: Option<&[Cell]>,
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
-        self.plan_in(grid, start, Some(targets), opts)
+        self.plan_in(grid, start, Some(targets), hint, opts)
     }
 }
 
@@ -50,6 +51,7 @@ impl Best {
         grid: &Grid,
         start: Cell,
         targets: Option<&[bool]>,
+        hint: Option<&[Cell]>,
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
         check_start(grid, start)?;
@@ -58,7 +60,7 @@ impl Best {
         let t0 = Instant::now();
         let paper = match targets {
             None => super::Paper.plan(grid, start, opts)?,
-            Some(t) => super::Paper.plan_targets(grid, start, t, opts)?,
+            Some(t) => super::Paper.plan_targets(grid, start, t, None, opts)?,
         };
         let Plan {
             path: paper_path,
@@ -82,7 +84,12 @@ impl Best {
         let t1 = Instant::now();
         let reference = reference_of(&paper_path.cells);
         let tour = tour_options(opts);
-        let mut walks = candidates(grid, &reach, targets, start, &tour, Some(reference));
+        let cover = Coverage {
+            reach: &reach,
+            targets,
+            hint,
+        };
+        let mut walks = candidates(grid, &cover, start, &tour, Some(reference));
         walks.push(paper_path.cells);
         let cells = choose(walks, Some(reference), opts.turn_weight);
         let sequence_time = t1.elapsed() + paper_time;
@@ -127,8 +134,7 @@ impl Best {
         let reference = reference_of(&paper);
         let mut walks = candidates(
             grid,
-            &reach,
-            None,
+            &Coverage::all(&reach),
             start,
             &tour_options(opts),
             Some(reference),
