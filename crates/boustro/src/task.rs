@@ -368,9 +368,10 @@ fn nearest(grid: &Grid, from: Cell, want: impl Fn(usize) -> bool) -> Option<Cell
 pub struct Replan {
     /// The new plan: it covers the cells still to cover that the robot can reach.
     pub plan: Plan,
-    /// Cells that were still to cover and are free on the (new) map.
+    /// Cells that were still to cover and are still open (free, not kept out).
     pub remaining: usize,
-    /// Cells still to cover that the new map blocks (new obstacles), row-major.
+    /// Cells still to cover that the map now blocks (new obstacles) or a keep-out zone
+    /// forbids, row-major.
     pub newly_blocked: Vec<Cell>,
 }
 
@@ -434,13 +435,13 @@ pub fn replan(
     }
     zones.check(grid)?;
     let still = |i: usize| to_cover[i] && !covered[i] && zones.region.as_ref().is_none_or(|r| r[i]);
+    // blocked now: by the map, or by a keep-out zone
+    let open = |i: usize| grid.is_free_index(i) && !zones.keepout.as_ref().is_some_and(|k| k[i]);
     let newly_blocked: Vec<Cell> = (0..grid.len())
-        .filter(|&i| still(i) && !grid.is_free_index(i))
+        .filter(|&i| still(i) && !open(i))
         .map(|i| grid.cell(i))
         .collect();
-    let region: Vec<bool> = (0..grid.len())
-        .map(|i| still(i) && grid.is_free_index(i))
-        .collect();
+    let region: Vec<bool> = (0..grid.len()).map(|i| still(i) && open(i)).collect();
     let hint = Some(left.ahead);
     let remaining = region.iter().filter(|&&b| b).count();
     // transit may cross covered cells; with `stay_inside`, only the user's region's

@@ -106,7 +106,8 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
             doc = doc.with_map(m, args.robot.waypoint_mode());
         }
         // where `resume` finds the map again, as `plan` writes it
-        doc.map_file = std::path::absolute(map)
+        doc.map_file = std::fs::canonicalize(map)
+            .or_else(|_| std::path::absolute(map))
             .ok()
             .map(|p| p.display().to_string());
         files::write_atomic_with(out, |w| doc.write_json(w))?;

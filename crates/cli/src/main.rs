@@ -491,7 +491,8 @@ pub(crate) fn write_plan(
             doc = doc.with_map(&meta, robot_args.waypoint_mode());
         }
         // where `resume` finds the map again
-        doc.map_file = std::path::absolute(map)
+        doc.map_file = std::fs::canonicalize(map)
+            .or_else(|_| std::path::absolute(map))
             .ok()
             .map(|p| p.display().to_string());
         files::write_atomic_with(out, |w| doc.write_json(w))?;
@@ -593,9 +594,15 @@ pub(crate) fn print_summary(
             })
         };
         let mut parts = Vec::new();
-        if let Some(n) = count(&z.region) {
+        let kept_out = |i: usize| z.keepout.as_ref().is_some_and(|k| k[i]);
+        let region = z.region.as_ref().map(|r| {
+            (0..grid.len())
+                .filter(|&i| r[i] && grid.is_free_index(i) && !kept_out(i))
+                .count()
+        });
+        if let Some(n) = region {
             parts.push(format!(
-                "region {n} free planned cells{}",
+                "region {n} free planned cells outside the keep-out{}",
                 if z.stay_inside {
                     ", transit inside it"
                 } else {

@@ -218,7 +218,7 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         .filter(|&i| to_cover[i] && covered[i])
         .count();
     out!(
-        "resume      {} of {} cells of the plan still to cover ({} done); {} newly blocked, {} no longer reachable",
+        "resume      {} of {} cells of the plan still to cover ({} done); {} now blocked (map or keep-out), {} no longer reachable",
         r.remaining + r.newly_blocked.len(),
         cover_idx.len(),
         done,

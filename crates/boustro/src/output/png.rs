@@ -50,8 +50,8 @@ fn transition_colour(kind: TransitionKind) -> Rgb<u8> {
 }
 
 /// Draw a plan as PNG bytes: free cells white, obstacles dark grey, free cells the start
-/// cannot reach light grey, keep-out cells light red, free cells outside the region
-/// beige, sweeps teal lines, transitions red (A*), orange (direct),
+/// cannot reach light grey, keep-out cells light red, free cells not to cover (outside
+/// the region, or covered before a resume) beige, sweeps teal lines, transitions red (A*), orange (direct),
 /// grey (adjacent) or magenta (straight), the start a green square and the end a blue one.
 /// Small maps (or small free areas, with [`PngOptions::crop`]) are scaled up, with faint
 /// cell borders from 6 pixels per cell; on large maps one cell is one pixel and the path

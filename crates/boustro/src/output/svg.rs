@@ -212,7 +212,7 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
         if plan.zones.is_empty() {
             ""
         } else {
-            r##"  <tspan fill="#e07070">■ keep-out</tspan>  <tspan fill="#c8b878">■ outside the region</tspan>"##
+            r##"  <tspan fill="#e07070">■ keep-out</tspan>  <tspan fill="#c8b878">■ not to cover (outside the region, or done)</tspan>"##
         }
     );
     s.push_str("</svg>\n");
