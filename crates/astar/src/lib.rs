@@ -134,6 +134,7 @@ pub struct Route {
 
 /// A query that cannot be answered because an end point is unusable.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum RouteError {
     /// The cell is outside the grid.
     #[error("cell {cell} is outside the {rows} x {cols} map")]

@@ -20,6 +20,7 @@
 //! assert_eq!(boustro::grid::components::Components::new(&m).count(), 1);
 //! ```
 
+#[cfg(test)]
 use crate::grid::components::Components;
 use crate::{Cell, Grid};
 
@@ -261,17 +262,7 @@ pub fn maze(rows: u32, cols: u32, width: u32, seed: u64) -> Grid {
 /// assert_eq!(generate::start_in_largest_component(&g), Some(Cell::new(1, 1)));
 /// ```
 pub fn start_in_largest_component(grid: &Grid) -> Option<Cell> {
-    let comps = Components::new(grid);
-    let (best, _) = comps
-        .sizes()
-        .iter()
-        .enumerate()
-        .max_by_key(|&(k, &s)| (s, std::cmp::Reverse(k)))?;
-    let label = best as u32 + 1;
-    let corner = Cell::new(grid.rows().saturating_sub(1), 0);
-    grid.free_cells()
-        .filter(|&c| comps.label(grid, c) == label)
-        .min_by_key(|&c| (c.dist2(corner), std::cmp::Reverse(c.row), c.col))
+    boustro_grid::components::start_in_largest_area(grid)
 }
 
 fn shuffle<T>(v: &mut [T], rng: &mut Rng) {

@@ -436,7 +436,5 @@ pub(crate) fn check_start(grid: &Grid, start: Cell) -> Result<(), PlanError> {
 /// assert_eq!(default_start(&g), Some(Cell::new(1, 1)));
 /// ```
 pub fn default_start(grid: &Grid) -> Option<Cell> {
-    let corner = Cell::new(grid.rows().saturating_sub(1), 0);
-    grid.free_cells()
-        .min_by_key(|&c| (c.dist2(corner), std::cmp::Reverse(c.row), c.col))
+    boustro_grid::components::corner_start(grid)
 }

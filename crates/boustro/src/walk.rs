@@ -1,6 +1,6 @@
 //! Turning a visiting order into a walk: sweeps joined by transitions.
 
-use crate::plan::PlanError;
+use crate::plan::{PlanError, PlanOptions};
 use boustro_astar::{AStar, Heuristic};
 use boustro_decompose::Segments;
 use boustro_grid::line::line_walk_into;
@@ -117,18 +117,17 @@ impl<'g> Transitions<'g> {
 /// * `start`: a free cell; every visited segment must be reachable from it.
 /// * `order`: the visits.
 /// * `policy`: how transitions are made.
-/// * `conn`, `heuristic`: connectivity and A* heuristic for the transitions.
-#[allow(clippy::too_many_arguments)]
+/// * `opts`: connectivity and A* heuristic for the transitions, and where the walk must
+///   end ([`PlanOptions::goal`]: home, a dock, or anywhere).
 pub fn build_walk(
     grid: &Grid,
     segments: &Segments,
     start: Cell,
     order: &Order,
     policy: TransitionPolicy,
-    conn: Connectivity,
-    heuristic: Heuristic,
-    goal: Option<Cell>,
+    opts: &PlanOptions,
 ) -> Result<CoveragePath, PlanError> {
+    let (conn, heuristic, goal) = (opts.connectivity, opts.heuristic, opts.goal(start));
     let mut path = CoveragePath::new(start, conn);
     // room for every sweep and a few steps per transition, so the walk is not regrown
     let swept: usize = order

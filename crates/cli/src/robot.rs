@@ -4,7 +4,6 @@
 use crate::files;
 use anyhow::{Result, bail};
 use boustro::Grid;
-use boustro::grid::io::MapError;
 use boustro::grid::io::to_movingai;
 use boustro::output::{
     PngOptions, WaypointMode, path_geojson, plan_png, plan_waypoints, ros_path_yaml, waypoints_csv,
@@ -253,13 +252,7 @@ fn load_error(e: LoadError) -> anyhow::Error {
             rows,
             cols,
             limit,
-        }
-        | LoadError::Map(MapError::TooLarge {
-            path,
-            rows,
-            cols,
-            limit,
-        }) => Some((path, rows, cols, limit)),
+        } => Some((path, rows, cols, limit)),
         _ => None,
     };
     match size {

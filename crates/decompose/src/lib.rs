@@ -180,6 +180,65 @@ impl Segments {
         let i = row.partition_point(|s| s.end < cell.col);
         row.get(i).filter(|s| s.contains(cell))
     }
+
+    /// Which segments `start`'s segment reaches (by id - 1; all false if `start` is no
+    /// free cell): the connected components of the segment graph, two segments in
+    /// consecutive rows being joined when their column ranges overlap (they then share a
+    /// vertical pair of free cells), found by one sweep over pairs of rows with
+    /// union-find. With the no-corner-cutting rule, eight-connected reachability equals
+    /// four-connected reachability, so this serves both connectivities; it costs
+    /// O(segments) in sequential memory order, not O(cells) like a flood fill.
+    ///
+    /// ```
+    /// use boustro_decompose::decompose;
+    /// use boustro_grid::{Cell, Grid};
+    /// let s = decompose(&Grid::from_ascii("..#..\n..#..\n#####\n.....").unwrap());
+    /// // rows 0-1 left, rows 0-1 right, row 3
+    /// assert_eq!(s.reachable_from(Cell::new(1, 0)), vec![true, false, true, false, false]);
+    /// ```
+    pub fn reachable_from(&self, start: Cell) -> Vec<bool> {
+        let segments = self;
+        let rows = self.row_start.len().saturating_sub(1) as u32;
+
+        let all = segments.as_slice();
+        let mut parent: Vec<u32> = (0..all.len() as u32).collect();
+        fn root(parent: &mut [u32], mut k: u32) -> u32 {
+            while parent[k as usize] != k {
+                let up = parent[parent[k as usize] as usize];
+                parent[k as usize] = up;
+                k = up;
+            }
+            k
+        }
+        for row in 1..rows {
+            let (above, below) = (segments.in_row(row - 1), segments.in_row(row));
+            let (mut i, mut j) = (0, 0);
+            while i < above.len() && j < below.len() {
+                let (a, b) = (&above[i], &below[j]);
+                if a.start <= b.end && b.start <= a.end {
+                    let (ra, rb) = (root(&mut parent, a.id - 1), root(&mut parent, b.id - 1));
+                    if ra != rb {
+                        // the smaller index becomes the root: deterministic, and stays shallow
+                        // enough with path halving
+                        let (lo, hi) = (ra.min(rb), ra.max(rb));
+                        parent[hi as usize] = lo;
+                    }
+                }
+                if a.end < b.end {
+                    i += 1;
+                } else {
+                    j += 1;
+                }
+            }
+        }
+        let Some(first) = segments.at(start) else {
+            return vec![false; all.len()];
+        };
+        let target = root(&mut parent, first.id - 1);
+        (0..all.len() as u32)
+            .map(|k| root(&mut parent, k) == target)
+            .collect()
+    }
 }
 
 impl<'a> IntoIterator for &'a Segments {
@@ -194,6 +253,27 @@ impl<'a> IntoIterator for &'a Segments {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn segment_reachability_equals_flood_fill(rows in 1u32..30, cols in 1u32..30, seed in any::<u64>(), pick in any::<u32>()) {
+            let mut g = Grid::new(rows, cols);
+            let mut x = seed | 1;
+            for i in 0..g.len() {
+                x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+                g.set_free(g.cell(i), x % 5 >= 2);
+            }
+            let free: Vec<Cell> = g.free_cells().collect();
+            prop_assume!(!free.is_empty());
+            let start = free[pick as usize % free.len()];
+            let segs = decompose(&g);
+            let by_segments = segs.reachable_from(start);
+            let cells = boustro_grid::components::reachable(&g, start);
+            for s in segs.iter() {
+                prop_assert_eq!(by_segments[s.id as usize - 1], cells[g.index(s.first())], "segment {}", s.id);
+            }
+        }
+    }
 
     proptest! {
         #[test]

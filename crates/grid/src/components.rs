@@ -126,3 +126,49 @@ pub fn reachable(grid: &Grid, start: Cell) -> Vec<bool> {
     }
     seen
 }
+
+/// The paper's start rule: of the free cells `keep` accepts, the one nearest the
+/// lower-left corner (Euclidean distance to the cell `(rows - 1, 0)`; ties to the lower
+/// row, then the left column). `None` if it accepts no free cell. The one place this rule
+/// lives: [`corner_start`] and [`start_in_largest_area`] are it with and without a
+/// restriction.
+fn nearest_lower_left(grid: &Grid, keep: impl Fn(Cell) -> bool) -> Option<Cell> {
+    let corner = Cell::new(grid.rows().saturating_sub(1), 0);
+    grid.free_cells()
+        .filter(|&c| keep(c))
+        .min_by_key(|&c| (c.dist2(corner), std::cmp::Reverse(c.row), c.col))
+}
+
+/// The paper's start: the free cell nearest the lower-left corner (ties to the lower row,
+/// then the left column). `None` if the map has no free cell.
+///
+/// ```
+/// use boustro_grid::{components::corner_start, Cell, Grid};
+/// let g = Grid::from_ascii("...\n#..").unwrap();
+/// assert_eq!(corner_start(&g), Some(Cell::new(1, 1)));
+/// ```
+pub fn corner_start(grid: &Grid) -> Option<Cell> {
+    nearest_lower_left(grid, |_| true)
+}
+
+/// The paper's start rule restricted to the largest connected free area (ties between
+/// equally large areas to the one labelled first, row-major): on a SLAM map the cell
+/// nearest a corner is often a speck of free space outside the building, and a
+/// generated map's corner may be cut off. `None` without free cells.
+///
+/// ```
+/// use boustro_grid::{components::start_in_largest_area, Cell, Grid};
+/// // the lower-left free cell (2, 0) is alone; the large area is on the right
+/// let g = Grid::from_ascii("#...\n##..\n.#..").unwrap();
+/// assert_eq!(start_in_largest_area(&g), Some(Cell::new(2, 2)));
+/// ```
+pub fn start_in_largest_area(grid: &Grid) -> Option<Cell> {
+    let comps = Components::new(grid);
+    let (best, _) = comps
+        .sizes()
+        .iter()
+        .enumerate()
+        .max_by_key(|&(i, &s)| (s, std::cmp::Reverse(i)))?;
+    let label = best as u32 + 1;
+    nearest_lower_left(grid, |c| comps.label(grid, c) == label)
+}

@@ -4,6 +4,7 @@ use std::fmt;
 
 /// Errors building a grid from values.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GridError {
     /// The rows of an ASCII picture have different lengths.
     #[error("line {line}: expected {expected} columns, found {found}")]

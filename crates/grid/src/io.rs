@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 /// Errors reading a map.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum MapError {
     /// The file could not be read.
     #[error("{path}: cannot read the file: {source} (expected a readable map file)")]

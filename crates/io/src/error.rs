@@ -6,6 +6,7 @@ use std::path::PathBuf;
 /// Why a map could not be read or reduced. Every variant displays as one line that names
 /// the file and says what was expected.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum LoadError {
     /// A file could not be read.
     #[error("{}: cannot read the file: {source} (expected a readable map file)", path.display())]
@@ -61,9 +62,10 @@ pub enum LoadError {
         /// What was wrong and what was expected.
         message: String,
     },
-    /// The map has more cells than allowed; refused before decoding.
+    /// The map has more cells than allowed; refused before decoding (the only "too
+    /// large" error this crate returns: a Moving AI or ASCII reader's is turned into it).
     #[error(
-        "{}: {cols} x {rows} pixels ({rows} rows) exceeds the limit of {limit} cells (expected at most {limit} cells; raise the cell limit if this is intended)",
+        "{}: {rows} rows x {cols} columns exceeds the limit of {limit} cells (expected at most {limit} cells; raise the cell limit if this is intended)",
         path.display()
     )]
     TooLarge {
@@ -94,7 +96,26 @@ pub enum LoadError {
     BadOption(String),
     /// A Moving AI or ASCII map could not be read.
     #[error(transparent)]
-    Map(#[from] MapError),
+    Map(MapError),
+}
+
+impl From<MapError> for LoadError {
+    fn from(e: MapError) -> Self {
+        match e {
+            MapError::TooLarge {
+                path,
+                rows,
+                cols,
+                limit,
+            } => LoadError::TooLarge {
+                path,
+                rows,
+                cols,
+                limit,
+            },
+            e => LoadError::Map(e),
+        }
+    }
 }
 
 fn location(line: Option<u64>, column: Option<u64>) -> String {

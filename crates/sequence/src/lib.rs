@@ -13,12 +13,12 @@
 //!   full `N x N x 4` table for small maps (tests, figures). The greedy never needs the
 //!   table.
 //! - **The greedy is not quadratic.** The "nearest unvisited entry" query runs on
-//!   [`EndpointIndex`], a bucket grid over all segment end points searched in growing
+//!   an endpoint index (`buckets.rs`), a bucket grid over all segment end points searched in growing
 //!   rings (exact for Euclidean distance: it stops when the next ring cannot hold a
 //!   nearer point), with superblock live counts to skip emptied regions; deleting a
 //!   visited segment is O(1). The greedy's next entry is nearly always a few cells away,
 //!   so a query looks at a few buckets, and the whole greedy is close to linear instead
-//!   of O(N^2). [`KdEndpointIndex`] (a k-d tree with deletion) gives the same answers.
+//!   of O(N^2). A k-d tree with deletion (kept in the tests) gives the same answers.
 //! - **Deterministic ties.** Among entries at the same distance the lowest segment id
 //!   wins, then normal before reverse. Distances are compared exactly as squared
 //!   integers, so ties are real ties, not rounding accidents.
@@ -29,14 +29,16 @@
 )]
 
 mod buckets;
+#[cfg(test)]
 mod kdtree;
 
 use boustro_decompose::{Segment, Segments};
 use boustro_grid::Cell;
 use serde::{Deserialize, Serialize};
 
-pub use buckets::EndpointIndex;
-pub use kdtree::KdEndpointIndex;
+use buckets::EndpointIndex;
+#[cfg(test)]
+use kdtree::KdEndpointIndex;
 
 /// The direction a segment is swept in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -264,11 +266,8 @@ pub fn greedy(segments: &Segments, start: Cell, include: impl Fn(&Segment) -> bo
 
 /// The same greedy computed the obvious way, by scanning every unvisited segment at every
 /// step (`O(N^2)`). Kept as the reference the fast version is tested against.
-pub fn greedy_quadratic(
-    segments: &Segments,
-    start: Cell,
-    include: impl Fn(&Segment) -> bool,
-) -> Order {
+#[cfg(test)]
+fn greedy_quadratic(segments: &Segments, start: Cell, include: impl Fn(&Segment) -> bool) -> Order {
     let mut left: Vec<&Segment> = segments.iter().filter(|s| include(s)).collect();
     let mut visits = Vec::with_capacity(left.len());
     let mut at = start;
@@ -292,6 +291,67 @@ pub fn greedy_quadratic(
         }
     }
     Order { visits }
+}
+
+/// Improve an open-path order by 2-opt moves on the Euclidean transition costs (Eq. 4).
+///
+/// Reversing visits `i..=j` also flips their directions, so the inner transitions keep
+/// their lengths and only the two boundary transitions change. First improvement, passes
+/// until none improves (at most 100); for long orders only reversals of at most 256 visits
+/// are tried, which keeps a pass linear.
+///
+/// ```
+/// use boustro_decompose::decompose;
+/// use boustro_grid::{Cell, Grid};
+/// use boustro_sequence::{CostMatrix, Direction::Normal, Order, Visit, two_opt};
+/// let segs = decompose(&Grid::from_ascii("...\n###\n...\n###\n...").unwrap());
+/// let start = Cell::new(4, 0);
+/// // bottom, top, middle: the middle belongs in between
+/// let v = |segment| Visit { segment, direction: Normal };
+/// let mut order = Order { visits: vec![v(3), v(1), v(2)] };
+/// let cost = CostMatrix::new(&segs, start);
+/// let before = cost.total_cost(&order);
+/// two_opt(&segs, start, &mut order);
+/// assert!(cost.total_cost(&order) < before);
+/// ```
+pub fn two_opt(segments: &Segments, start: Cell, order: &mut Order) {
+    let n = order.visits.len();
+    let window = if n <= 2048 { n } else { 256 };
+    let cell_in = |v: &Visit| entry(&segments.as_slice()[v.segment as usize - 1], v.direction);
+    let cell_out = |v: &Visit| exit(&segments.as_slice()[v.segment as usize - 1], v.direction);
+    for _pass in 0..100 {
+        let mut improved = false;
+        for i in 0..n {
+            for j in i + 1..n.min(i + window) {
+                let v = &order.visits;
+                let before = if i == 0 { start } else { cell_out(&v[i - 1]) };
+                let old = before.euclidean(cell_in(&v[i]))
+                    + if j + 1 < n {
+                        cell_out(&v[j]).euclidean(cell_in(&v[j + 1]))
+                    } else {
+                        0.0
+                    };
+                // after reversal the block is entered at v[j]'s old exit and left at v[i]'s old entry
+                let new = before.euclidean(cell_out(&v[j]))
+                    + if j + 1 < n {
+                        cell_in(&v[i]).euclidean(cell_in(&v[j + 1]))
+                    } else {
+                        0.0
+                    };
+                if new + 1e-9 < old {
+                    let block = &mut order.visits[i..=j];
+                    block.reverse();
+                    for b in block {
+                        b.direction = b.direction.flipped();
+                    }
+                    improved = true;
+                }
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
 }
 
 #[cfg(test)]

@@ -17,7 +17,7 @@ use super::common::Prepared;
 use crate::plan::{Plan, PlanError, PlanOptions, Planner};
 use crate::walk::TransitionPolicy;
 use boustro_grid::{Cell, Grid};
-use boustro_sequence::{Direction, Order, Visit, entry, exit};
+use boustro_sequence::{Direction, Order, Visit, two_opt};
 use std::time::Instant;
 
 fn row_order(prep: &Prepared, grid: &Grid, alternate: bool) -> Order {
@@ -40,7 +40,7 @@ fn row_order(prep: &Prepared, grid: &Grid, alternate: bool) -> Order {
 
 /// The order a baseline sweeps its segments in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum BaselineOrder {
+pub(crate) enum BaselineOrder {
     /// Row order, directions alternating (boustrophedon).
     RowsAlternating,
     /// Row order, always left to right (zigzag).
@@ -113,51 +113,5 @@ impl Planner for Baseline {
             }
         };
         prep.finish(grid, self.name, order, t.elapsed(), self.policy, opts)
-    }
-}
-
-/// Improve an open-path order by 2-opt moves on the Euclidean transition costs (Eq. 4).
-///
-/// Reversing visits `i..=j` also flips their directions, so the inner transitions keep
-/// their lengths and only the two boundary transitions change. First improvement, passes
-/// until none improves (at most 100); for long orders only reversals of at most 256 visits
-/// are tried, which keeps a pass linear.
-pub fn two_opt(segments: &boustro_decompose::Segments, start: Cell, order: &mut Order) {
-    let n = order.visits.len();
-    let window = if n <= 2048 { n } else { 256 };
-    let cell_in = |v: &Visit| entry(&segments.as_slice()[v.segment as usize - 1], v.direction);
-    let cell_out = |v: &Visit| exit(&segments.as_slice()[v.segment as usize - 1], v.direction);
-    for _pass in 0..100 {
-        let mut improved = false;
-        for i in 0..n {
-            for j in i + 1..n.min(i + window) {
-                let v = &order.visits;
-                let before = if i == 0 { start } else { cell_out(&v[i - 1]) };
-                let old = before.euclidean(cell_in(&v[i]))
-                    + if j + 1 < n {
-                        cell_out(&v[j]).euclidean(cell_in(&v[j + 1]))
-                    } else {
-                        0.0
-                    };
-                // after reversal the block is entered at v[j]'s old exit and left at v[i]'s old entry
-                let new = before.euclidean(cell_out(&v[j]))
-                    + if j + 1 < n {
-                        cell_in(&v[i]).euclidean(cell_in(&v[j + 1]))
-                    } else {
-                        0.0
-                    };
-                if new + 1e-9 < old {
-                    let block = &mut order.visits[i..=j];
-                    block.reverse();
-                    for b in block {
-                        b.direction = b.direction.flipped();
-                    }
-                    improved = true;
-                }
-            }
-        }
-        if !improved {
-            break;
-        }
     }
 }

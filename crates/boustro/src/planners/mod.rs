@@ -16,7 +16,7 @@ mod paper;
 
 use crate::Planner;
 
-pub use baselines::{ASTAR_ASSISTED, BOUSTROPHEDON, Baseline, BaselineOrder, TSP, ZIGZAG};
+pub use baselines::{ASTAR_ASSISTED, BOUSTROPHEDON, Baseline, TSP, ZIGZAG};
 pub use best::Best;
 pub use paper::Paper;
 
