@@ -10,6 +10,7 @@ use std::time::Duration;
 mod batch_load;
 mod resume_study;
 mod scaling;
+mod study;
 
 /// Project automation for Boustro.
 #[derive(Parser, Debug)]
@@ -52,6 +53,16 @@ enum Command {
     /// rooms maps up to 1000x1000, against a fresh plan and a replay of the old walk;
     /// write docs/resume.md. Takes about a minute; not in CI.
     Resume,
+    /// Views for tuning `best`, printed: `turn-curve` (length / LB and turns by turn
+    /// weight), `view MAP` (visit counts of the walk), `candidates MAP` (every candidate
+    /// walk and the one chosen). MAP: h1-h3, rooms, random10|20|30, boxes, maze3, tree or
+    /// a .map file.
+    Study {
+        /// `turn-curve`, `view` or `candidates`.
+        what: String,
+        /// The map for `view` and `candidates`.
+        map: Option<String>,
+    },
     /// One measured plan, for `scaling` (prints one line; run in a child process).
     #[command(hide = true)]
     ScalingRun {
@@ -143,6 +154,18 @@ fn run(cli: Cli) -> Result<()> {
             std::fs::write(root.join("docs/resume.md"), &doc)?;
             print!("{doc}");
             eprintln!("wrote docs/resume.md");
+        }
+        Command::Study { what, map } => {
+            let map = map.as_deref().unwrap_or("rooms");
+            let text = match what.as_str() {
+                "turn-curve" => study::turn_curve(&root)?,
+                "view" => study::view(map, &root)?,
+                "candidates" => study::candidate_walks(map, &root)?,
+                _ => anyhow::bail!(
+                    "unknown study {what:?} (expected turn-curve, view or candidates)"
+                ),
+            };
+            print!("{text}");
         }
         Command::ScalingRun { case, planner } => {
             println!(

@@ -6,21 +6,8 @@
 use boustro_astar::{AStar, Heuristic};
 use boustro_grid::io::{ReadOptions, read_map};
 use boustro_grid::{Cell, Connectivity};
-use std::path::PathBuf;
 
-fn shared_maps() -> Option<PathBuf> {
-    let dir =
-        boustro_grid::io::shared_maps_dir(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIPPED: shared maps not found at {} (set BOUSTRO_SHARED_MAPS)",
-            dir.display()
-        );
-        None
-    }
-}
+use boustro_testkit::shared_maps;
 
 struct Scenario {
     start: Cell,

@@ -30,17 +30,7 @@ const PAIRS: usize = 8;
 /// `validate_planners.rs` and the `plan` fuzz target cover `best` on small grids too.
 const BEST_MAX_CELLS: usize = 32 * 32;
 
-fn random_grid(rows: u32, cols: u32, seed: u64, pct: u64) -> Grid {
-    let mut g = Grid::new(rows, cols);
-    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    for i in 0..g.len() {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        g.set_free(g.cell(i), x % 100 >= pct);
-    }
-    g
-}
+use boustro_testkit::random_grid;
 
 fn conn(four: bool) -> Connectivity {
     if four {

@@ -11,23 +11,8 @@ use boustro::robot::reduce::{ReduceOptions, inflate_cells_for, reduce, tool_cell
 use boustro::robot::start_in_largest_area;
 use boustro::robot::{LoadOptions, load};
 use boustro::{PlanOptions, metrics};
-use std::path::PathBuf;
 
-fn shared(rel: &str) -> Option<PathBuf> {
-    let base = boustro::grid::io::shared_maps_dir(
-        &PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."),
-    );
-    let p = base.join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found (set BOUSTRO_SHARED_MAPS to the shared maps folder)",
-            p.display()
-        );
-        None
-    }
-}
+use boustro_testkit::shared;
 
 fn plan_at(rel: &str, tool_m: f64, inflate_m: f64) {
     let Some(path) = shared(rel) else { return };

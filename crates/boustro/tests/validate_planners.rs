@@ -13,18 +13,7 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn shared_maps() -> Option<PathBuf> {
-    let dir = boustro::grid::io::shared_maps_dir(&repo());
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "SKIPPED: shared maps not found at {} (set BOUSTRO_SHARED_MAPS)",
-            dir.display()
-        );
-        None
-    }
-}
+use boustro_testkit::shared_maps;
 
 /// Plan with every planner and check the walk. Safe planners must be valid; planners
 /// with straight transitions must cover everything, report their length truthfully, and
@@ -225,17 +214,7 @@ fn a_lone_cell_is_covered_where_it_stands() {
     }
 }
 
-fn random_grid(rows: u32, cols: u32, seed: u64, pct: u64) -> Grid {
-    let mut g = Grid::new(rows, cols);
-    let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    for i in 0..g.len() {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        g.set_free(g.cell(i), x % 100 >= pct);
-    }
-    g
-}
+use boustro_testkit::random_grid;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]

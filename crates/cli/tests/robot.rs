@@ -4,24 +4,12 @@
 //! workspace) print "SKIPPED: ..." and pass when those maps are absent.
 
 mod common;
-use common::{boustro, repo, stderr, stdout, tempdir};
+use common::{boustro, stderr, stdout, tempdir};
 
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-fn shared(rel: &str) -> Option<PathBuf> {
-    let base = boustro::grid::io::shared_maps_dir(&repo());
-    let p = base.join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found (set BOUSTRO_SHARED_MAPS to the shared maps folder)",
-            p.display()
-        );
-        None
-    }
-}
+use boustro_testkit::shared;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()

@@ -3,22 +3,8 @@
 
 use boustro_io::reduce::{ReduceOptions, reduce, tool_cells_for};
 use boustro_io::{Format, LoadOptions, UnknownCells, load};
-use std::path::PathBuf;
 
-fn shared(rel: &str) -> Option<PathBuf> {
-    let base =
-        boustro_grid::io::shared_maps_dir(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../.."));
-    let p = base.join(rel);
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!(
-            "SKIPPED: {} not found (set BOUSTRO_SHARED_MAPS to the shared maps folder)",
-            p.display()
-        );
-        None
-    }
-}
+use boustro_testkit::shared;
 
 #[test]
 fn turtlebot3_reads_with_its_thresholds() {

@@ -117,31 +117,6 @@ impl Best {
             zones: Default::default(),
         })
     }
-
-    /// The (length, turns) of every candidate walk the planner chooses from, the
-    /// paper's plan last, in the order [`Planner::plan`] considers them: for studying the
-    /// choice (the `best` tests print them), not a stable interface.
-    #[doc(hidden)]
-    pub fn candidate_scores(
-        &self,
-        grid: &Grid,
-        start: Cell,
-        opts: &PlanOptions,
-    ) -> Result<Vec<(f64, usize)>, PlanError> {
-        check_start(grid, start)?;
-        let reach = reachable(grid, start);
-        let paper = super::Paper.plan(grid, start, opts)?.path.cells;
-        let reference = reference_of(&paper);
-        let mut walks = candidates(
-            grid,
-            &Coverage::all(&reach),
-            start,
-            &tour_options(opts),
-            Some(reference),
-        );
-        walks.push(paper);
-        Ok(walks.iter().map(|w| score(w)).collect())
-    }
 }
 
 /// The engine's options from the plan's.
