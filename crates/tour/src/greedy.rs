@@ -12,7 +12,7 @@
 //! from a finished room walks straight to the next room of the order that has
 //! unvisited cells, visiting the cells it passes on the way. On maps of rooms joined by one-wide
 //! doors the plain rule leaves rooms half done and comes back to them; this walk,
-//! after the local descent, is 2-5 % shorter there than the others.
+//! after the local descent, is shorter there than the others (docs/planners.md).
 
 use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 

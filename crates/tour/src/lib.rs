@@ -607,9 +607,7 @@ const QUICK_UPTO: usize = 8_000_000;
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
 /// cell), each from the last. The lowest-turn order's steps below 20 find walks with
 /// fewer turns than the paper's close to the shortest where the other steps have none
-/// (10 %-random maps, seeds 4-6: 1.020 / 1082 turns -> 1.057 / 775, paper 794;
-/// 1.016 / 1048 -> 1.041 / 770, paper 800; 1.061 / 801 -> 1.054 / 803, paper 820),
-/// for 16 % more time.
+/// (on 10 %-random maps; measured in the commit that added them).
 const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
     (0, &[(30, 0.1), (60, 0.1)]),
     (1, &[(12, 0.1), (9, 0.1), (6, 0.1)]),
