@@ -8,9 +8,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 mod batch_load;
+mod html;
 mod resume_study;
 mod scaling;
 mod study;
+mod teams;
 
 /// Project automation for Boustro.
 #[derive(Parser, Debug)]
@@ -53,6 +55,26 @@ enum Command {
     /// rooms maps up to 1000x1000, against a fresh plan and a replay of the old walk;
     /// write docs/resume.md. Takes about a minute; not in CI.
     Resume,
+    /// Plan teams of 2 to 16 robots on random and indoor maps (and 256x256 with 16 robots
+    /// for time); check every team walk; write docs/teams.md and its figures. Takes
+    /// minutes; not in CI.
+    Teams,
+    /// Print the size of the interactive HTML page (`--html`, `boustro view`) of plans on
+    /// 512x512 and 2000x2000 random maps (bytes, not timed: about a minute, for the
+    /// 2000x2000 plans), for docs/html.md; with --screenshots, also write
+    /// docs/figures/html-h3.png (and html-turtlebot3.png with the shared maps) with
+    /// headless Chromium. Not in CI.
+    Html {
+        /// Also take the screenshots (needs `chromium`).
+        #[arg(long)]
+        screenshots: bool,
+        /// Only take the screenshots.
+        #[arg(long)]
+        no_sizes: bool,
+        /// Also write the measured pages into this folder (to try them in a browser).
+        #[arg(long, value_name = "DIR")]
+        keep: Option<std::path::PathBuf>,
+    },
     /// Views for tuning `best`, printed: `turn-curve` (length / LB and turns by turn
     /// weight), `view MAP` (visit counts of the walk), `candidates MAP` (every candidate
     /// walk and the one chosen). MAP: h1-h3, rooms, random10|20|30, boxes, maze3, tree or
@@ -155,6 +177,18 @@ fn run(cli: Cli) -> Result<()> {
             print!("{doc}");
             eprintln!("wrote docs/resume.md");
         }
+        Command::Html {
+            screenshots,
+            no_sizes,
+            keep,
+        } => {
+            if screenshots || no_sizes {
+                html::screenshots(&root)?;
+            }
+            if !no_sizes {
+                print!("{}", html::sizes(&root, keep.as_deref())?);
+            }
+        }
         Command::Study { what, map } => {
             let map = map.as_deref().unwrap_or("rooms");
             let text = match what.as_str() {
@@ -166,6 +200,12 @@ fn run(cli: Cli) -> Result<()> {
                 ),
             };
             print!("{text}");
+        }
+        Command::Teams => {
+            let doc = teams::run(&root)?;
+            std::fs::write(root.join("docs/teams.md"), &doc)?;
+            print!("{doc}");
+            eprintln!("wrote docs/teams.md");
         }
         Command::ScalingRun { case, planner } => {
             println!(

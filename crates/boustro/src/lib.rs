@@ -47,6 +47,7 @@ pub mod output;
 mod plan;
 pub mod planners;
 mod task;
+pub mod team;
 mod walk;
 
 pub use boustro_astar as astar;

@@ -136,7 +136,7 @@ pub enum PlanError {
     },
     /// The planner's transitions cross obstacles, so it cannot keep out of a zone.
     #[error(
-        "planner {name} walks straight through obstacles between segments, so it cannot keep out of a keep-out zone (expected best, paper or astar-assisted)"
+        "planner {name} walks straight through obstacles between segments, so it cannot keep out of a keep-out zone or stay inside a region (expected best, paper or astar-assisted)"
     )]
     CannotKeepOut {
         /// The planner.
@@ -340,7 +340,7 @@ pub(crate) fn planner_named(name: &str) -> Result<&'static dyn Planner, PlanErro
 /// Plan with the planner called `name` (see [`crate::planners()`]).
 pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<Plan, PlanError> {
     let p = planner_named(name)?;
-    if let Some(end) = opts.end {
+    if let Some(end) = opts.end.filter(|_| !opts.return_home) {
         crate::task::check_end(grid, grid, start, end)?;
     }
     p.plan(grid, start, opts)

@@ -119,7 +119,9 @@ fn plan_zones(
 ) -> Result<Plan, PlanError> {
     let p = crate::plan::planner_named(name)?;
     zones.check(grid)?;
-    if zones.keepout.is_some() && !p.legal_steps() {
+    // the straight-transition baselines cross whatever lies between their segments
+    let fenced = zones.keepout.is_some() || (zones.stay_inside && zones.region.is_some());
+    if fenced && !p.legal_steps() {
         return Err(PlanError::CannotKeepOut {
             name: p.name().to_string(),
         });
@@ -136,7 +138,7 @@ fn plan_zones(
         );
     }
     let g = zones.passable(grid);
-    if let Some(end) = opts.end {
+    if let Some(end) = opts.end.filter(|_| !opts.return_home) {
         check_end(grid, &g, start, end)?;
     }
     let mut plan = match &zones.region {
@@ -398,14 +400,15 @@ pub struct Leftover<'a> {
 /// use boustro::{Cell, Grid, Leftover, PlanOptions, Zones, plan_default, replan};
 /// let grid = Grid::from_ascii("....\n....\n....").unwrap();
 /// let first = plan_default(&grid, Cell::new(0, 0), &PlanOptions::default()).unwrap();
-/// // the robot drove half of the walk, then a box appeared on the last row
+/// // the robot drove half of the walk, then a box appeared where the walk ends
 /// let half = first.path.cells.len() / 2;
 /// let mut covered = vec![false; grid.len()];
 /// for c in &first.path.cells[..half] {
 ///     covered[grid.index(*c)] = true;
 /// }
+/// let boxed = *first.path.cells.last().unwrap();
 /// let mut now = grid.clone();
-/// now.set_free(Cell::new(2, 3), false);
+/// now.set_free(boxed, false);
 /// let to_cover = vec![true; grid.len()];
 /// let here = first.path.cells[half - 1];
 /// let left = Leftover { to_cover: &to_cover, covered: &covered, ahead: &first.path.cells[half..] };
@@ -413,7 +416,8 @@ pub struct Leftover<'a> {
 /// assert_eq!(r.plan.path.start, here);
 /// let v = boustro::metrics::validate_with(&now, &r.plan.path, r.plan.length(), &r.plan.rules());
 /// assert!(v.is_valid(), "{}", v.summary());
-/// assert_eq!(r.newly_blocked.len(), usize::from(!covered[grid.index(Cell::new(2, 3))]));
+/// assert_eq!(r.newly_blocked, vec![boxed]);
+/// assert_eq!(r.remaining + 1 + covered.iter().filter(|&&c| c).count(), grid.len());
 /// ```
 pub fn replan(
     grid: &Grid,

@@ -26,6 +26,8 @@ mod batch;
 mod files;
 mod resume;
 mod robot;
+mod team;
+mod view;
 mod zones;
 
 const EXAMPLES_PLAN: &str = "Examples:
@@ -35,7 +37,10 @@ const EXAMPLES_PLAN: &str = "Examples:
   boustro plan maps/h2.map --connectivity 4 --return-home -v
   boustro plan ../shared/maps/ros/turtlebot3/map.yaml --tool-size 0.3 --png out.png
   boustro plan map.yaml --tool-size 0.3 --inflate 0.1 --waypoints turns --ros-path path.yaml --csv path.csv
-  boustro plan floor.png --resolution 0.05 --tool-size 0.25 --json plan.json --export-grid planned.map";
+  boustro plan floor.png --resolution 0.05 --tool-size 0.25 --json plan.json --export-grid planned.map
+  boustro plan maps/h3.map --html h3.html
+  boustro plan maps/h3.map --robots 4 --json team.json --svg team.svg
+  boustro plan map.yaml --tool-size 0.3 --robots 2 --start-pose 1,1 --start-pose=-2,0.5 --csv path.csv";
 
 const EXAMPLES_BATCH: &str = "Examples:
   boustro batch maps/h1.map maps/h2.map maps/h3.map
@@ -88,6 +93,9 @@ enum Command {
     /// it is now.
     #[command(after_help = EXAMPLES_RESUME)]
     Resume(Box<resume::ResumeArgs>),
+    /// Draw a plan's JSON as one self-contained interactive HTML page (no network).
+    #[command(after_help = view::EXAMPLES)]
+    View(view::ViewArgs),
     /// List the planners.
     Planners,
 }
@@ -132,9 +140,15 @@ struct PlanArgs {
     #[arg(required = true)]
     maps: Vec<PathBuf>,
     /// Start cell ROW,COL of the planned grid (default: the free cell nearest the
-    /// lower-left corner; for ROS and image maps, within the largest free area).
+    /// lower-left corner; for ROS and image maps, within the largest free area). With
+    /// --robots K, give it K times, one start per robot.
     #[arg(long, value_parser = parse_cell)]
-    start: Option<Cell>,
+    start: Vec<Cell>,
+    /// Plan for K robots: the reachable cells split into K connected areas, one walk per
+    /// robot, the longest walk as short as possible (starts: --start or --start-pose K
+    /// times, or K spread starts; see docs/teams.md).
+    #[arg(long, value_name = "K")]
+    robots: Option<usize>,
     /// Planner (see `boustro planners`): `best` walks shortest; `paper` is the paper's
     /// method.
     #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
@@ -166,6 +180,10 @@ struct PlanArgs {
     /// Draw the plan as SVG (one map only).
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
+    /// Write one self-contained interactive HTML page of the plan: the walk playing over
+    /// the map, visit counts, metrics (one map only).
+    #[arg(long, value_name = "FILE")]
+    html: Option<PathBuf>,
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
     max_cells: u64,
@@ -303,7 +321,10 @@ fn clap_one_line(e: &clap::Error) -> String {
         .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
         .flat_map(str::split_whitespace)
         .collect();
-    format!("{} (see boustro --help)", msg.join(" "))
+    format!(
+        "{} (expected the arguments `boustro --help` lists)",
+        msg.join(" ")
+    )
 }
 
 fn run(cli: Cli) -> Result<()> {
@@ -313,6 +334,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Stats { maps, max_cells } => cmd_stats(&maps, max_cells),
         Command::Batch(args) => batch::cmd_batch(*args),
         Command::Resume(args) => resume::cmd_resume(*args),
+        Command::View(args) => view::cmd_view(args),
         Command::Planners => {
             for p in boustro::planners() {
                 out!("{:<16} {}", p.name(), p.description());
@@ -327,17 +349,24 @@ fn load(path: &Path, max_cells: u64) -> Result<Grid> {
 }
 
 fn cmd_plan(args: PlanArgs) -> Result<()> {
+    if let Some(k) = args.robots {
+        return team::cmd_plan_team(args, k);
+    }
+    team::check_single(&args)?;
     let robot_outputs = args.robot.outputs();
     if args.maps.len() > 1
-        && (args.json.is_some() || args.svg.is_some() || !robot_outputs.is_empty())
+        && (args.json.is_some()
+            || args.svg.is_some()
+            || args.html.is_some()
+            || !robot_outputs.is_empty())
     {
         bail!(
-            "output files (--json, --svg, --png, --csv, ...) take one map; give a single map or use them per map"
+            "output files (--json, --svg, --html, --png, --csv, ...) take one map; give a single map or use them per map"
         );
     }
     check_planner(&args.planner)?;
     // check output directories before planning, so a long plan does not fail at the end
-    for out in [&args.json, &args.svg]
+    for out in [&args.json, &args.svg, &args.html]
         .into_iter()
         .flatten()
         .chain(robot_outputs)
@@ -361,10 +390,14 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             .iter()
             .map(|(r, p)| (r.clone(), p.as_path()))
             .collect();
-        let mut outputs: Vec<files::Role<'_>> = [("--json", &args.json), ("--svg", &args.svg)]
-            .into_iter()
-            .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
-            .collect();
+        let mut outputs: Vec<files::Role<'_>> = [
+            ("--json", &args.json),
+            ("--svg", &args.svg),
+            ("--html", &args.html),
+        ]
+        .into_iter()
+        .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
+        .collect();
         outputs.extend(args.robot.named_outputs());
         files::check_distinct(&inputs, &outputs)?;
         let t0 = Instant::now();
@@ -372,17 +405,25 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         let grid = prepared.grid();
         let zones = args.zones.zones(&prepared)?;
         let read_time = t0.elapsed();
-        let start = match (args.start, args.zones.start_pose) {
+        let allowed = if zones.is_empty() {
+            grid.clone()
+        } else {
+            zones.passable(grid)
+        };
+        let start = match (args.start.first().copied(), args.zones.start_pose.first().copied()) {
             (Some(s), _) => s,
-            (None, Some((x, y))) => zones::pose_cell(&prepared, &zones, x, y, "--start-pose", map)?,
-            (None, None) if prepared.is_robot_map() => boustro::robot::start_in_largest_area(grid)
+            (None, Some((x, y))) => {
+                zones::pose_cell(&prepared, &zones, x, y, "--start-pose", &args.zones.label(map))?
+            }
+            // the default start is one the zones allow
+            (None, None) if prepared.is_robot_map() => boustro::robot::start_in_largest_area(&allowed)
                 .with_context(|| {
                     format!(
                         "{}: the planned grid has no free cell (expected at least one free cell to cover)",
                         map.display()
                     )
                 })?,
-            (None, None) => default_start(grid)
+            (None, None) => default_start(&allowed)
                 .with_context(|| {
                     format!(
                         "{}: the map has no free cell (expected at least one free cell to cover)",
@@ -395,7 +436,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             ..base.clone()
         };
         let plan = boustro::plan_with_zones(grid, start, &args.planner, &opts, &zones)
-            .with_context(|| map.display().to_string())?;
+            .with_context(|| args.zones.label(map))?;
         let report = Report::with_rules(grid, &plan.path, &plan.rules());
         let v = validate_with(grid, &plan.path, plan.length(), &plan.rules());
         let t1 = Instant::now();
@@ -407,6 +448,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             &v,
             args.json.as_deref(),
             args.svg.as_deref(),
+            args.html.as_deref(),
             &args.robot,
         )?;
         let write_time = t1.elapsed();
@@ -472,7 +514,8 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     Ok(())
 }
 
-/// Write the plan's files: `--json`, `--svg` and the robot outputs (each atomically).
+/// Write the plan's files: `--json`, `--svg`, `--html` and the robot outputs (each
+/// atomically).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn write_plan(
     map: &Path,
@@ -482,10 +525,11 @@ pub(crate) fn write_plan(
     v: &boustro::metrics::Validation,
     json: Option<&Path>,
     svg: Option<&Path>,
+    html: Option<&Path>,
     robot_args: &robot::RobotArgs,
 ) -> Result<()> {
     let grid = prepared.grid();
-    if let Some(out) = json {
+    if json.is_some() || html.is_some() {
         let mut doc = PlanDocument::measured(grid, plan, report.clone(), v);
         if let Some(meta) = prepared.meta() {
             doc = doc.with_map(&meta, robot_args.waypoint_mode());
@@ -495,7 +539,14 @@ pub(crate) fn write_plan(
             .or_else(|_| std::path::absolute(map))
             .ok()
             .map(|p| p.display().to_string());
-        files::write_atomic_with(out, |w| doc.write_json(w))?;
+        if let Some(out) = json {
+            files::write_atomic_with(out, |w| doc.write_json(w))?;
+        }
+        if let Some(out) = html {
+            let page = view::page(&doc, Some(grid), &map.display().to_string(), u64::MAX)
+                .with_context(|| map.display().to_string())?;
+            files::write_atomic(out, page.as_bytes())?;
+        }
     }
     if let Some(out) = svg {
         let title = format!("{} — {} planner", map.display(), plan.planner);

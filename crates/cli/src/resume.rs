@@ -56,6 +56,9 @@ pub struct ResumeArgs {
     /// Draw the new plan as SVG.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// Write the new plan as one interactive HTML page.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
     pub max_cells: u64,
@@ -65,7 +68,7 @@ pub struct ResumeArgs {
 
 /// Run `boustro resume`.
 pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
-    for out in [&args.json, &args.svg]
+    for out in [&args.json, &args.svg, &args.html]
         .into_iter()
         .flatten()
         .chain(args.robot.outputs())
@@ -97,10 +100,14 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         .iter()
         .map(|(r, p)| (r.clone(), p.as_path()))
         .collect();
-    let mut outputs: Vec<files::Role<'_>> = [("--json", &args.json), ("--svg", &args.svg)]
-        .into_iter()
-        .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
-        .collect();
+    let mut outputs: Vec<files::Role<'_>> = [
+        ("--json", &args.json),
+        ("--svg", &args.svg),
+        ("--html", &args.html),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
+    .collect();
     outputs.extend(args.robot.named_outputs());
     files::check_distinct(&inputs, &outputs)?;
 
@@ -162,7 +169,8 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
                 prepared.fine.grid.rows(),
                 prepared.fine.grid.cols(),
                 prepared.fine.meta.as_ref(),
-            )?;
+            )
+            .with_context(|| format!("{}: --covered", args.plan.display()))?;
             let planned = match &prepared.reduced {
                 Some(r) => fine.on_planned(ZoneKind::Region, r),
                 None => fine,
@@ -174,7 +182,14 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         }
     };
     let start = match (args.pose, args.at, stopped) {
-        (Some((x, y)), _, _) => pose_cell(&prepared, &zones, x, y, "--pose", &map)?,
+        (Some((x, y)), _, _) => pose_cell(
+            &prepared,
+            &zones,
+            x,
+            y,
+            "--pose",
+            &map.display().to_string(),
+        )?,
         (None, Some(c), _) => c,
         (None, None, Some(c)) => c,
         (None, None, None) => bail!(
@@ -212,6 +227,7 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         &v,
         args.json.as_deref(),
         args.svg.as_deref(),
+        args.html.as_deref(),
         &args.robot,
     )?;
     let done = (0..grid.len())
@@ -233,7 +249,7 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
 }
 
 /// The plan document, or one line saying why it is not one.
-fn read_plan(path: &Path) -> Result<PlanDocument> {
+pub(crate) fn read_plan(path: &Path) -> Result<PlanDocument> {
     let text = std::fs::read_to_string(path).map_err(|e| {
         anyhow::anyhow!(
             "{}: cannot read the plan: {e} (expected the --json file of boustro plan)",

@@ -27,9 +27,9 @@ pub struct ZoneArgs {
     #[arg(long, requires = "region")]
     pub stay_inside: bool,
     /// Start at the map-frame position X,Y (metres): the planned cell holding it, or the
-    /// nearest free one within one tool width.
+    /// nearest free one within one tool width. With --robots K, give it K times.
     #[arg(long, value_name = "X,Y", value_parser = parse_point, conflicts_with = "start")]
-    pub start_pose: Option<(f64, f64)>,
+    pub start_pose: Vec<(f64, f64)>,
     /// End at the map-frame position X,Y (a dock), chosen like --start-pose; `best` plans
     /// the way there with the rest of the walk.
     #[arg(long, value_name = "X,Y", value_parser = parse_point, conflicts_with_all = ["end", "return_home"])]
@@ -70,9 +70,10 @@ impl ZoneArgs {
         let region = match &self.region {
             Some(path) => {
                 let r = read(path, ZoneKind::Region)?;
-                if !r.iter().any(|&m| m) {
+                let grid = p.grid();
+                if !(0..grid.len()).any(|i| r[i] && grid.is_free_index(i)) {
                     bail!(
-                        "{}: the region holds no whole planned cell (expected a region at least one tool footprint wide)",
+                        "{}: the region holds no free planned cell (expected a region over free space, at least one tool footprint wide)",
                         path.display()
                     );
                 }
@@ -104,9 +105,29 @@ impl ZoneArgs {
     pub fn end_cell(&self, p: &Prepared, zones: &Zones, map: &Path) -> Result<Option<Cell>> {
         match (self.end, self.end_pose) {
             (Some(c), _) => Ok(Some(c)),
-            (None, Some((x, y))) => pose_cell(p, zones, x, y, "--end-pose", map).map(Some),
+            (None, Some((x, y))) => {
+                pose_cell(p, zones, x, y, "--end-pose", &self.label(map)).map(Some)
+            }
             (None, None) => Ok(None),
         }
+    }
+
+    /// The map with the zone files it is planned under, to name in an error:
+    /// `map.yaml`, or `map.yaml with --keepout k.geojson`.
+    pub fn label(&self, map: &Path) -> String {
+        let mut s = map.display().to_string();
+        let mut first = true;
+        let files = self
+            .region
+            .iter()
+            .map(|r| ("--region", r))
+            .chain(self.keepout.iter().map(|k| ("--keepout", k)));
+        for (flag, f) in files {
+            s.push_str(if first { " with " } else { " " });
+            first = false;
+            s.push_str(&format!("{flag} {}", f.display()));
+        }
+        s
     }
 }
 
@@ -142,28 +163,25 @@ pub fn pose_cell(
     x: f64,
     y: f64,
     flag: &str,
-    map: &Path,
+    place: &str,
 ) -> Result<Cell> {
     let (Some(fine_meta), Some(meta)) = (p.fine.meta, p.meta()) else {
         bail!(
-            "{}: {flag} needs map coordinates, but this {} map has no resolution (give --resolution METERS, or a cell with --start/--end)",
-            map.display(),
+            "{place}: {flag} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS, or a cell with --start/--end)",
             p.fine.format.name()
         );
     };
     let fine = &p.fine.grid;
     let Some(fc) = fine_meta.cell_at(fine.rows(), fine.cols(), x, y) else {
         bail!(
-            "{}: {flag} {x},{y} is off the map (expected a position inside the map's {:.3} x {:.3} m)",
-            map.display(),
+            "{place}: {flag} {x},{y} is off the map (expected a position inside the map's {:.3} x {:.3} m)",
             fine.cols() as f64 * fine_meta.resolution_m,
             fine.rows() as f64 * fine_meta.resolution_m
         );
     };
     if !fine.is_free(fc) {
         bail!(
-            "{}: {flag} {x},{y} is inside an obstacle (map cell {fc}; expected a position in free space)",
-            map.display()
+            "{place}: {flag} {x},{y} is inside an obstacle (map cell {fc}; expected a position in free space)"
         );
     }
     let grid: &Grid = p.grid();
@@ -199,8 +217,7 @@ pub fn pose_cell(
     match best {
         Some((_, c)) => Ok(c),
         None => bail!(
-            "{}: {flag} {x},{y} has no free planned cell within one tool width ({res} m) outside the keep-out (expected a position the robot's footprint fits at)",
-            map.display()
+            "{place}: {flag} {x},{y} has no free planned cell within one tool width ({res} m) outside the keep-out (expected a position the robot's footprint fits at)"
         ),
     }
 }

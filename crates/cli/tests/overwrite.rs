@@ -9,9 +9,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The output flags of `plan` (all of them work on a ROS map, which has a map frame).
-const OUTPUTS: [&str; 7] = [
+const OUTPUTS: [&str; 8] = [
     "--json",
     "--svg",
+    "--html",
     "--png",
     "--csv",
     "--ros-path",

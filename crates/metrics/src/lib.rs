@@ -20,6 +20,9 @@
 //!   the revisits cut cells force (exact on trees, linear time); [`held_karp_bound`] is
 //!   the 1-tree bound on the shortest cover walk (it sees every kind of waste; quadratic
 //!   memory, for maps of up to [`HELD_KARP_MAX_CELLS`] cells).
+//! - **Teams of robots by the same rules.** [`validate_team`] checks each robot's walk
+//!   under its area, that together they cover every reachable cell and none twice, and
+//!   counts vertex conflicts; [`team_lower_bound`] bounds the makespan.
 //! - **Lengths are walked lengths.** A legal step counts 1 or `sqrt(2)`; a jump (a peer's
 //!   move to a non-neighbour) counts its straight-line length and is reported.
 //!
@@ -46,12 +49,14 @@
 
 mod bound;
 mod held_karp;
+mod team;
 
 pub use bound::revisit_lower_bound;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
 pub use held_karp::{HELD_KARP_MAX_CELLS, held_karp_bound};
 use serde::{Deserialize, Serialize};
+pub use team::{RobotWalk, TeamBound, TeamRules, TeamValidation, team_lower_bound, validate_team};
 
 /// One illegal step of a walk.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -157,7 +162,7 @@ impl Validation {
         }
         if !self.forbidden_entries.is_empty() {
             parts.push(format!(
-                "{} keep-out entries{}",
+                "{} entries into keep-out cells (or cells outside the region, staying inside){}",
                 self.forbidden_entries.len(),
                 first(&self.forbidden_entries)
             ));

@@ -26,19 +26,6 @@ const NEAR_RINGS: u32 = 4;
 ///
 /// The answer is exact and deterministic: the live end point with the least squared
 /// distance (an integer), ties to the lowest segment id, then the left end (normal).
-///
-/// ```
-/// use boustro_decompose::Segment;
-/// use boustro_grid::Cell;
-/// use boustro_sequence::{Direction, EndpointIndex, Visit};
-/// let segs = [Segment { id: 1, row: 0, start: 0, end: 4 }, Segment { id: 2, row: 3, start: 1, end: 2 }];
-/// let mut idx = EndpointIndex::new(segs.iter());
-/// assert_eq!(idx.nearest(Cell::new(0, 5)), Some(Visit { segment: 1, direction: Direction::Reverse }));
-/// idx.remove_segment(1);
-/// assert_eq!(idx.nearest(Cell::new(0, 5)), Some(Visit { segment: 2, direction: Direction::Reverse }));
-/// idx.remove_segment(2);
-/// assert_eq!(idx.nearest(Cell::new(0, 5)), None);
-/// ```
 #[derive(Clone, Debug)]
 pub struct EndpointIndex {
     /// log2 of the bucket side in cells.
@@ -380,4 +367,39 @@ fn ring_bound(qr: i64, qc: i64, br: i64, bc: i64, side: i64, ring: i64) -> u64 {
         .min(hi_c - qc + 1)
         .max(0);
     (margin * margin) as u64
+}
+
+#[cfg(test)]
+mod example {
+    use super::*;
+    use crate::Direction;
+    use boustro_decompose::Segment;
+
+    #[test]
+    fn nearest_live_end_point_then_removal() {
+        let segs = [
+            Segment {
+                id: 1,
+                row: 0,
+                start: 0,
+                end: 4,
+            },
+            Segment {
+                id: 2,
+                row: 3,
+                start: 1,
+                end: 2,
+            },
+        ];
+        let mut idx = EndpointIndex::new(segs.iter());
+        let v = |segment| Visit {
+            segment,
+            direction: Direction::Reverse,
+        };
+        assert_eq!(idx.nearest(Cell::new(0, 5)), Some(v(1)));
+        idx.remove_segment(1);
+        assert_eq!(idx.nearest(Cell::new(0, 5)), Some(v(2)));
+        idx.remove_segment(2);
+        assert_eq!(idx.nearest(Cell::new(0, 5)), None);
+    }
 }

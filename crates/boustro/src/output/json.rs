@@ -446,7 +446,7 @@ pub fn plan_json(grid: &Grid, plan: &Plan) -> String {
 /// let json: serde_json::Value =
 ///     serde_json::from_str(&plan_json_with_map(&g, &p, Some((&meta, WaypointMode::All)))).unwrap();
 /// assert_eq!(json["resolution_m"], 0.3);
-/// assert_eq!(json["waypoints"][0], serde_json::json!({"x": -9.85, "y": -9.85, "yaw": 0.0}));
+/// assert_eq!(json["waypoints"][0], serde_json::json!({"x": -9.85, "y": -9.85, "yaw": 0.0, "kind": "cover"}));
 /// let plain: serde_json::Value = serde_json::from_str(&plan_json_with_map(&g, &p, None)).unwrap();
 /// assert!(plain.get("waypoints").is_none() && plain.get("origin").is_none());
 /// ```

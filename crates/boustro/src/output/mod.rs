@@ -1,17 +1,22 @@
-//! Writers: the JSON plan document, SVG and PNG pictures, and map-frame waypoints with
-//! their CSV, ROS `nav_msgs/Path` and GeoJSON forms. They return strings or bytes; the
-//! caller writes them where it wants.
+//! Writers: the JSON plan document, SVG and PNG pictures, an interactive HTML page, and
+//! map-frame waypoints with their CSV, ROS `nav_msgs/Path` and GeoJSON forms. They return
+//! strings or bytes; the caller writes them where it wants. Team plans (several robots)
+//! have their own document and pictures (`team`).
 
+mod html;
 mod json;
 mod png;
 mod svg;
+mod team;
 mod waypoints;
 
+pub use html::{HtmlError, HtmlOptions, document_grid, document_html, plan_html};
 pub use json::{
     PlanDocument, Unreachable, VisitRecord, ZoneRuns, map_hash, plan_json, plan_json_with_map,
 };
 pub use png::{PngOptions, plan_png};
 pub use svg::{SvgOptions, plan_svg};
+pub use team::{RobotRecord, TeamDocument, team_png, team_svg};
 pub use waypoints::{
     Waypoint, WaypointKind, WaypointMode, path_geojson, plan_waypoints, ros_path_yaml, waypoints,
     waypoints_csv,
@@ -32,7 +37,14 @@ pub(crate) fn zone_runs(
     grid: &boustro_grid::Grid,
     plan: &crate::Plan,
 ) -> Vec<(u32, u32, u32, ZoneShade)> {
-    let z = &plan.zones;
+    zone_runs_of(grid, &plan.zones)
+}
+
+/// [`zone_runs`] of zones `z` (masks of `grid.len()` cells).
+pub(crate) fn zone_runs_of(
+    grid: &boustro_grid::Grid,
+    z: &crate::Zones,
+) -> Vec<(u32, u32, u32, ZoneShade)> {
     let shade = |i: usize| -> Option<ZoneShade> {
         if !grid.is_free_index(i) {
             None

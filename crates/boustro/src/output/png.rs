@@ -170,7 +170,7 @@ fn render(grid: &Grid, plan: &Plan, opts: &PngOptions) -> RgbImage {
     img
 }
 
-fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>) {
+pub(super) fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>) {
     let (iw, ih) = img.dimensions();
     for yy in y..(y.saturating_add(h)).min(ih) {
         for xx in x..(x.saturating_add(w)).min(iw) {
@@ -179,7 +179,7 @@ fn fill_rect(img: &mut RgbImage, x: u32, y: u32, w: u32, h: u32, colour: Rgb<u8>
     }
 }
 
-fn fill_rect_f(img: &mut RgbImage, x: f64, y: f64, size: u32, colour: Rgb<u8>) {
+pub(super) fn fill_rect_f(img: &mut RgbImage, x: f64, y: f64, size: u32, colour: Rgb<u8>) {
     // negative corners clip at the image edge
     let (x, y) = (x.round(), y.round());
     let (x0, y0) = (x.max(0.0) as u32, y.max(0.0) as u32);
@@ -190,7 +190,13 @@ fn fill_rect_f(img: &mut RgbImage, x: f64, y: f64, size: u32, colour: Rgb<u8>) {
 
 /// A line of `width` pixels from `a` to `b` (pixel coordinates), by stamping squares
 /// at every half pixel along it.
-fn draw_line(img: &mut RgbImage, a: (f64, f64), b: (f64, f64), width: u32, colour: Rgb<u8>) {
+pub(super) fn draw_line(
+    img: &mut RgbImage,
+    a: (f64, f64),
+    b: (f64, f64),
+    width: u32,
+    colour: Rgb<u8>,
+) {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let steps = (dx.abs().max(dy.abs()) * 2.0).ceil().max(1.0) as u32;
     let half = width as f64 / 2.0;
