@@ -9,7 +9,7 @@ use crate::{files, robot};
 use anyhow::{Context, Result, bail};
 use boustro::metrics::{Report, validate};
 use boustro::output::PlanDocument;
-use boustro::{Grid, PlanOptions, default_start};
+use boustro::{PlanOptions, default_start};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::io::{IsTerminal as _, Write as _};
@@ -23,12 +23,11 @@ pub struct BatchArgs {
     /// Map files (every format `plan` reads).
     #[arg(required = true)]
     pub maps: Vec<PathBuf>,
-    /// Planner (see `boustro planners`).
-    #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
-    pub planner: String,
-    /// For `--planner best`: `fast`, `normal` or `thorough` (as for `plan`).
-    #[arg(long, default_value = "normal", value_parser = crate::parse_effort)]
-    pub effort: boustro::Effort,
+    /// Start cell ROW,COL for every map (default: as `plan` chooses it for each map).
+    #[arg(long, value_parser = crate::parse_cell)]
+    pub start: Option<boustro::Cell>,
+    #[command(flatten)]
+    pub planning: crate::PlanningArgs,
     /// Maps planned at the same time (threads).
     #[arg(short, long, default_value_t = 2, value_parser = clap::value_parser!(u16).range(1..))]
     pub jobs: u16,
@@ -36,9 +35,6 @@ pub struct BatchArgs {
     /// map: `maps/h2.map` gives `DIR/h2.json`.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Largest map accepted, in cells.
-    #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
-    pub max_cells: u64,
     #[command(flatten)]
     pub robot: robot::RobotArgs,
 }
@@ -79,9 +75,11 @@ fn outputs(maps: &[PathBuf], dir: &Path) -> Result<Vec<PathBuf>> {
 
 /// Plan one map as `plan` would (same reading, same default start) and write its JSON.
 fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOptions) -> Result<Done> {
-    let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
+    let prepared = robot::prepare(map, &args.robot, args.planning.max_cells)?;
     let grid = prepared.grid();
-    let start = if prepared.is_robot_map() {
+    let start = if let Some(s) = args.start {
+        Some(s)
+    } else if prepared.is_robot_map() {
         boustro::robot::start_in_largest_area(grid)
     } else {
         default_start(grid)
@@ -93,7 +91,7 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
         )
     })?;
     let t = Instant::now();
-    let plan = boustro::plan(grid, start, &args.planner, opts)
+    let plan = boustro::plan(grid, start, &args.planning.planner, opts)
         .with_context(|| map.display().to_string())?;
     let time = t.elapsed();
     let report = Report::new(grid, &plan.path);
@@ -136,7 +134,7 @@ pub fn progress() -> (usize, usize) {
 /// `boustro batch`.
 pub fn cmd_batch(args: BatchArgs) -> Result<()> {
     PROGRESS.1.store(args.maps.len(), Ordering::SeqCst);
-    crate::check_planner(&args.planner)?;
+    crate::check_planner(&args.planning.planner)?;
     if !args.robot.outputs().is_empty() {
         bail!(
             "batch writes one JSON plan per map (--out DIR); the per-map outputs (--png, --csv, --ros-path, --geojson, --export-grid) are options of `boustro plan`"
@@ -169,10 +167,7 @@ pub fn cmd_batch(args: BatchArgs) -> Result<()> {
         }
         None => vec![None; args.maps.len()],
     };
-    let opts = PlanOptions {
-        effort: args.effort,
-        ..PlanOptions::default()
-    };
+    let opts = args.planning.options();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs as usize)
         .build()

@@ -8,6 +8,25 @@ use std::path::{Path, PathBuf};
 /// ...), for the messages of [`check_distinct`].
 pub type Role<'a> = (String, &'a Path);
 
+/// [`check_distinct`] as the commands call it: the inputs as (what, path), the output
+/// flags with their paths (`None` when not asked for), and more outputs.
+pub fn check_outputs(
+    inputs: &[(String, PathBuf)],
+    flags: &[(&str, Option<&Path>)],
+    more: Vec<Role<'_>>,
+) -> Result<()> {
+    let inputs: Vec<Role<'_>> = inputs
+        .iter()
+        .map(|(r, p)| (r.clone(), p.as_path()))
+        .collect();
+    let mut outputs: Vec<Role<'_>> = flags
+        .iter()
+        .filter_map(|(f, p)| p.map(|p| (f.to_string(), p)))
+        .collect();
+    outputs.extend(more);
+    check_distinct(&inputs, &outputs)
+}
+
 /// Fail, before anything is written, if an output would overwrite an input or another
 /// output: paths are compared after resolving `.`, `..` and symlinks, and existing files
 /// also by identity (device and inode), so a hard link to an input is caught too.

@@ -101,7 +101,7 @@ enum Command {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
-enum Conn {
+pub(crate) enum Conn {
     #[value(name = "8")]
     Eight,
     #[value(name = "4")]
@@ -118,7 +118,7 @@ impl From<Conn> for Connectivity {
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
-enum HeuristicArg {
+pub(crate) enum HeuristicArg {
     Euclidean,
     Octile,
     Manhattan,
@@ -130,6 +130,53 @@ impl From<HeuristicArg> for Heuristic {
             HeuristicArg::Euclidean => Heuristic::Euclidean,
             HeuristicArg::Octile => Heuristic::Octile,
             HeuristicArg::Manhattan => Heuristic::Manhattan,
+        }
+    }
+}
+
+/// The planning options `plan` and `batch` share (flattened into both).
+#[derive(clap::Args, Debug, Clone)]
+pub(crate) struct PlanningArgs {
+    /// Planner (see `boustro planners`): `best` walks shortest; `paper` is the paper's
+    /// method.
+    #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
+    pub planner: String,
+    /// Neighbourhood: 8 (diagonals without corner cutting) or 4.
+    #[arg(long, value_enum, default_value = "8")]
+    pub connectivity: Conn,
+    /// A* heuristic for transitions.
+    #[arg(long, value_enum, default_value = "euclidean")]
+    pub heuristic: HeuristicArg,
+    /// Walk back to the start at the end.
+    #[arg(long)]
+    pub return_home: bool,
+    /// For `--planner best`: cost of one turn in cell lengths (cost = length + W x turns);
+    /// 0 keeps the shortest walk, preferring one with fewer turns than `paper` when it is
+    /// at most 5 % longer.
+    #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_turn_weight)]
+    pub turn_weight: f64,
+    /// For `--planner best`: work spent improving the walk, by work done, never by the
+    /// clock. `fast`: greedy walks only (about linear time); `normal`: a length descent
+    /// (2-opt, Or-opt) with kicks up to 200 000 cells and a low-turn descent up to 20 000,
+    /// greedy walks only above 8 000 000 cells; `thorough`: the full search (several
+    /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
+    #[arg(long, default_value = "normal", value_parser = parse_effort)]
+    pub effort: Effort,
+    /// Largest map accepted, in cells.
+    #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
+    pub max_cells: u64,
+}
+
+impl PlanningArgs {
+    /// The library's options from these (no fixed end).
+    pub(crate) fn options(&self) -> PlanOptions {
+        PlanOptions {
+            connectivity: self.connectivity.into(),
+            return_home: self.return_home,
+            heuristic: self.heuristic.into(),
+            turn_weight: self.turn_weight,
+            effort: self.effort,
+            end: None,
         }
     }
 }
@@ -149,31 +196,8 @@ struct PlanArgs {
     /// times, or K spread starts; see docs/teams.md).
     #[arg(long, value_name = "K")]
     robots: Option<usize>,
-    /// Planner (see `boustro planners`): `best` walks shortest; `paper` is the paper's
-    /// method.
-    #[arg(long, default_value = boustro::DEFAULT_PLANNER)]
-    planner: String,
-    /// Neighbourhood: 8 (diagonals without corner cutting) or 4.
-    #[arg(long, value_enum, default_value = "8")]
-    connectivity: Conn,
-    /// A* heuristic for transitions.
-    #[arg(long, value_enum, default_value = "euclidean")]
-    heuristic: HeuristicArg,
-    /// Walk back to the start at the end.
-    #[arg(long)]
-    return_home: bool,
-    /// For `--planner best`: cost of one turn in cell lengths (cost = length + W x turns);
-    /// 0 keeps the shortest walk, preferring one with fewer turns than `paper` when it is
-    /// at most 5 % longer.
-    #[arg(long, value_name = "W", default_value_t = 0.0, value_parser = parse_turn_weight)]
-    turn_weight: f64,
-    /// For `--planner best`: work spent improving the walk, by work done, never by the
-    /// clock. `fast`: greedy walks only (about linear time); `normal`: a length descent
-    /// (2-opt, Or-opt) with kicks up to 200 000 cells and a low-turn descent up to 20 000,
-    /// greedy walks only above 8 000 000 cells; `thorough`: the full search (several
-    /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
-    #[arg(long, default_value = "normal", value_parser = parse_effort)]
-    effort: Effort,
+    #[command(flatten)]
+    planning: PlanningArgs,
     /// Write the plan as JSON (one map only).
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
@@ -184,9 +208,6 @@ struct PlanArgs {
     /// the map, visit counts, metrics (one map only).
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
-    /// Largest map accepted, in cells.
-    #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
-    max_cells: u64,
     /// Print the time spent in each stage to stderr.
     #[arg(short, long)]
     verbose: bool,
@@ -364,7 +385,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             "output files (--json, --svg, --html, --png, --csv, ...) take one map; give a single map or use them per map"
         );
     }
-    check_planner(&args.planner)?;
+    check_planner(&args.planning.planner)?;
     // check output directories before planning, so a long plan does not fail at the end
     for out in [&args.json, &args.svg, &args.html]
         .into_iter()
@@ -373,35 +394,23 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     {
         files::check_writable(out)?;
     }
-    let base = PlanOptions {
-        connectivity: args.connectivity.into(),
-        return_home: args.return_home,
-        heuristic: args.heuristic.into(),
-        turn_weight: args.turn_weight,
-        effort: args.effort,
-        end: None,
-    };
+    let base = args.planning.options();
     let mut rows = Vec::new();
     for map in &args.maps {
         // no output may overwrite an input or another output
         let mut inputs = args.robot.inputs_of(map);
         inputs.extend(args.zones.inputs());
-        let inputs: Vec<files::Role<'_>> = inputs
-            .iter()
-            .map(|(r, p)| (r.clone(), p.as_path()))
-            .collect();
-        let mut outputs: Vec<files::Role<'_>> = [
-            ("--json", &args.json),
-            ("--svg", &args.svg),
-            ("--html", &args.html),
-        ]
-        .into_iter()
-        .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
-        .collect();
-        outputs.extend(args.robot.named_outputs());
-        files::check_distinct(&inputs, &outputs)?;
+        files::check_outputs(
+            &inputs,
+            &[
+                ("--json", args.json.as_deref()),
+                ("--svg", args.svg.as_deref()),
+                ("--html", args.html.as_deref()),
+            ],
+            args.robot.named_outputs(),
+        )?;
         let t0 = Instant::now();
-        let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
+        let prepared = robot::prepare(map, &args.robot, args.planning.max_cells)?;
         let grid = prepared.grid();
         let zones = args.zones.zones(&prepared)?;
         let read_time = t0.elapsed();
@@ -435,7 +444,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
             end: args.zones.end_cell(&prepared, &zones, map)?,
             ..base.clone()
         };
-        let plan = boustro::plan_with_zones(grid, start, &args.planner, &opts, &zones)
+        let plan = boustro::plan_with_zones(grid, start, &args.planning.planner, &opts, &zones)
             .with_context(|| args.zones.label(map))?;
         let report = Report::with_rules(grid, &plan.path, &plan.rules());
         let v = validate_with(grid, &plan.path, plan.length(), &plan.rules());

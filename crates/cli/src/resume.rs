@@ -96,20 +96,15 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
     if let Some(c) = &args.covered {
         inputs.push((format!("the --covered file {}", c.display()), c.clone()));
     }
-    let inputs: Vec<files::Role<'_>> = inputs
-        .iter()
-        .map(|(r, p)| (r.clone(), p.as_path()))
-        .collect();
-    let mut outputs: Vec<files::Role<'_>> = [
-        ("--json", &args.json),
-        ("--svg", &args.svg),
-        ("--html", &args.html),
-    ]
-    .into_iter()
-    .filter_map(|(f, p)| p.as_deref().map(|p| (f.to_string(), p)))
-    .collect();
-    outputs.extend(args.robot.named_outputs());
-    files::check_distinct(&inputs, &outputs)?;
+    files::check_outputs(
+        &inputs,
+        &[
+            ("--json", args.json.as_deref()),
+            ("--svg", args.svg.as_deref()),
+            ("--html", args.html.as_deref()),
+        ],
+        args.robot.named_outputs(),
+    )?;
 
     let prepared = robot::prepare(&map, &args.robot, args.max_cells)?;
     let grid = prepared.grid();

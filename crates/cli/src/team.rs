@@ -102,7 +102,7 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
             );
         }
     }
-    check_planner(&args.planner)?;
+    check_planner(&args.planning.planner)?;
     let map = &args.maps[0];
     let per_robot = robot_outputs(&args, k);
     let single: Vec<(&str, &Path)> = [
@@ -125,10 +125,6 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
     // no output may overwrite an input or another output
     let mut inputs = args.robot.inputs_of(map);
     inputs.extend(args.zones.inputs());
-    let inputs: Vec<files::Role<'_>> = inputs
-        .iter()
-        .map(|(r, p)| (r.clone(), p.as_path()))
-        .collect();
     let mut outputs: Vec<files::Role<'_>> =
         single.iter().map(|(f, p)| (f.to_string(), *p)).collect();
     for (flag, ps) in &per_robot {
@@ -136,20 +132,20 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
             outputs.push((format!("{flag} (robot {i})"), p.as_path()));
         }
     }
-    files::check_distinct(&inputs, &outputs)?;
+    files::check_outputs(&inputs, &[], outputs)?;
 
     let t0 = Instant::now();
-    let prepared = robot::prepare(map, &args.robot, args.max_cells)?;
+    let prepared = robot::prepare(map, &args.robot, args.planning.max_cells)?;
     let grid = prepared.grid();
     let zones = args.zones.zones(&prepared)?;
     let label = args.zones.label(map);
     let read_time = t0.elapsed();
     let plan_opts = PlanOptions {
-        connectivity: args.connectivity.into(),
-        return_home: args.return_home,
-        heuristic: args.heuristic.into(),
-        turn_weight: args.turn_weight,
-        effort: args.effort,
+        connectivity: args.planning.connectivity.into(),
+        return_home: args.planning.return_home,
+        heuristic: args.planning.heuristic.into(),
+        turn_weight: args.planning.turn_weight,
+        effort: args.planning.effort,
         end: None,
     };
     let spread = args.start.is_empty() && args.zones.start_pose.is_empty();
@@ -170,7 +166,7 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
     };
     let opts = TeamOptions {
         plan: plan_opts,
-        planner: args.planner.clone(),
+        planner: args.planning.planner.clone(),
         keepout: zones.keepout.clone(),
         max_rounds: None,
     };

@@ -83,6 +83,44 @@ fn batch_json_is_the_plan_commands_json() {
         std::fs::read_to_string(&single).unwrap(),
         std::fs::read_to_string(dir.join("h2.json")).unwrap()
     );
+    // with the planning options plan has (one set of arguments for both)
+    let flags = [
+        "--start",
+        "0,3",
+        "--connectivity",
+        "4",
+        "--return-home",
+        "--turn-weight",
+        "1",
+        "--heuristic",
+        "octile",
+        "--planner",
+        "paper",
+        "--resolution",
+        "0.1",
+    ];
+    let o = boustro(
+        &[
+            &["plan", "maps/h2.map", "--json", &single.to_string_lossy()][..],
+            &flags,
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = boustro(
+        &[
+            &["batch", "maps/h2.map", "--out", &dir.to_string_lossy()][..],
+            &flags,
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&single).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(doc["start"], serde_json::json!([0, 3]));
+    assert_eq!(doc["options"]["return_home"], true);
+    assert_eq!(doc["connectivity"], 4);
+    assert_eq!(text, std::fs::read_to_string(dir.join("h2.json")).unwrap());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
