@@ -53,7 +53,7 @@ const EXAMPLES_RESUME: &str = "Examples:
   boustro resume plan.json --covered covered.pgm --at 10,4 --tool-size 0.3 --json rest.json";
 
 const EXAMPLES_ROUTE: &str = "Examples:
-  boustro route maps/h3.map --from 0,0 --to 49,49
+  boustro route maps/h3.map --from 49,0 --to 0,49
   boustro route maps/h2.map --from 14,0 --to 0,14 --heuristic octile --json route.json";
 
 /// Coverage path planning for mobile robots on 2-D occupancy grids.

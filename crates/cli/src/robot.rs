@@ -271,13 +271,13 @@ pub fn prepare(path: &Path, args: &RobotArgs, max_cells: u64) -> Result<Prepared
     if fine.format == Format::Ros {
         if args.resolution.is_some() {
             bail!(
-                "{}: --resolution is for maps without one; a ROS map's resolution comes from its YAML",
+                "{}: --resolution is for maps without one; a ROS map's resolution comes from its YAML (expected no --resolution with a ROS map)",
                 path.display()
             );
         }
         if args.free_threshold.is_some() {
             bail!(
-                "{}: --free-threshold is for plain images; a ROS map's thresholds come from its YAML (free_thresh, occupied_thresh)",
+                "{}: --free-threshold is for plain images; a ROS map's thresholds come from its YAML (expected free_thresh and occupied_thresh in the YAML, not --free-threshold)",
                 path.display()
             );
         }
@@ -285,7 +285,7 @@ pub fn prepare(path: &Path, args: &RobotArgs, max_cells: u64) -> Result<Prepared
     let need_meta = |what: &str| -> Result<MapMeta> {
         fine.meta.ok_or_else(|| {
             anyhow::anyhow!(
-                "{}: {what} needs map coordinates, but this {} map has no resolution (give --resolution METERS)",
+                "{}: {what} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS)",
                 path.display(),
                 fine.format.name()
             )
