@@ -88,16 +88,15 @@ fn the_worked_example_of_robot_maps_is_the_binarys_output() {
         assert!(o.status.success(), "{}", stderr(&o));
         stdout(&o)
     };
-    let normal = |s: String| {
-        let canonical = std::fs::canonicalize(&shared)
-            .unwrap()
-            .display()
-            .to_string();
-        s.replace(&canonical, "/path/to/shared/maps")
-            .replace(&shared_here, "../shared/maps")
-    };
+    // `plan` prints the map as given; `resume` the plan's map file, made absolute
+    let as_given = |s: String| s.replace(&shared_here, "../shared/maps");
+    let canonical = std::fs::canonicalize(&shared)
+        .unwrap()
+        .display()
+        .to_string();
+    let absolute = |s: String| s.replace(&canonical, "/path/to/shared/maps");
     assert_eq!(
-        normal(run(sh[0])),
+        as_given(run(sh[0])),
         *text[0],
         "docs/robot-maps.md: the plan's summary is stale"
     );
@@ -112,7 +111,7 @@ fn the_worked_example_of_robot_maps_is_the_binarys_output() {
         "docs/robot-maps.md: the CSV lines are stale"
     );
     assert_eq!(
-        normal(run(sh[1])),
+        absolute(run(sh[1])),
         *text[2],
         "docs/robot-maps.md: the resume summary is stale"
     );
