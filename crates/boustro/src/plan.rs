@@ -340,6 +340,7 @@ pub(crate) fn planner_named(name: &str) -> Result<&'static dyn Planner, PlanErro
 /// Plan with the planner called `name` (see [`crate::planners()`]).
 pub fn plan(grid: &Grid, start: Cell, name: &str, opts: &PlanOptions) -> Result<Plan, PlanError> {
     let p = planner_named(name)?;
+    check_start(grid, start)?;
     if let Some(end) = opts.end.filter(|_| !opts.return_home) {
         crate::task::check_end(grid, grid, start, end)?;
     }

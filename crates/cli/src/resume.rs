@@ -251,6 +251,13 @@ pub(crate) fn read_plan(path: &Path) -> Result<PlanDocument> {
             path.display()
         )
     })?;
+    let value = serde_json::from_str::<serde_json::Value>(&text).ok();
+    if value.as_ref().is_some_and(|v| v.get("robots").is_some()) {
+        bail!(
+            "{}: this is a plan for several robots (expected the --json file of a one-robot boustro plan; resume or view each robot's walk from its own plan)",
+            path.display()
+        );
+    }
     let doc: PlanDocument = serde_json::from_str(&text).map_err(|e| {
         anyhow::anyhow!(
             "{}:{}:{}: not a Boustro plan: {e} (expected the --json file of boustro plan)",
@@ -259,6 +266,12 @@ pub(crate) fn read_plan(path: &Path) -> Result<PlanDocument> {
             e.column()
         )
     })?;
+    if value.as_ref().is_some_and(|v| v.get("cover").is_none()) {
+        bail!(
+            "{}: the plan has no `cover` runs (expected the --json file of boustro plan, which lists its cover waypoints)",
+            path.display()
+        );
+    }
     if doc.path.first() != Some(&doc.start) {
         bail!(
             "{}: the plan's path does not begin at its start {} (expected the --json file of boustro plan)",

@@ -41,6 +41,13 @@ impl Planner for Best {
         hint: Option<&[Cell]>,
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
+        if targets.len() != grid.len() {
+            return Err(PlanError::MaskSize {
+                what: "targets",
+                len: targets.len(),
+                cells: grid.len(),
+            });
+        }
         self.plan_in(grid, start, Some(targets), hint, opts)
     }
 }
