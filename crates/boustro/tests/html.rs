@@ -78,3 +78,32 @@ fn a_page_with_zones_and_a_frame_from_the_json_alone() {
     assert!(alone.contains("the keep-out is drawn whole"));
     assert_ne!(alone, page);
 }
+
+/// With `stay_inside`, the cells outside the region are blocked for the planner: a page
+/// from the JSON alone still shades them as outside the region (not as plain obstacles).
+#[test]
+fn staying_inside_from_the_json_alone_shades_the_outside() {
+    let grid = generate::rooms(30, 40, 10, 2);
+    let region: Vec<bool> = (0..grid.len()).map(|i| grid.cell(i).col < 20).collect();
+    let start = (0..grid.len())
+        .map(|i| grid.cell(i))
+        .find(|&c| region[grid.index(c)] && grid.is_free(c))
+        .unwrap();
+    let zones = boustro::Zones {
+        region: Some(region),
+        keepout: None,
+        stay_inside: true,
+    };
+    let plan =
+        boustro::plan_with_zones(&grid, start, "best", &PlanOptions::default(), &zones).unwrap();
+    let opts = HtmlOptions::default();
+    let doc = PlanDocument::new(&grid, &plan);
+    let read: PlanDocument = serde_json::from_str(&doc.to_json()).unwrap();
+    let outside = |page: &str| -> String {
+        let at = page.find("\"outside\":\"").expect("an outside field") + 11;
+        page[at..at + page[at..].find('"').unwrap()].to_string()
+    };
+    // with the map there are free cells outside; alone, every cell outside is shaded
+    assert!(!outside(&plan_html(&grid, &plan, &opts)).is_empty());
+    assert!(!outside(&document_html(&read, None, &opts).unwrap()).is_empty());
+}

@@ -386,6 +386,15 @@ fn page_data(
         let cells: Vec<usize> = (0..k.len()).filter(|&i| k[i]).collect();
         keepout = runs_of_indices(&cells);
     }
+    // and with `stay_inside` the cells outside the region were blocked too: shade them
+    if rebuilt
+        && zones.stay_inside
+        && let Some(r) = &zones.region
+    {
+        let kept = |i: usize| zones.keepout.as_ref().is_some_and(|k| k[i]);
+        let cells: Vec<usize> = (0..r.len()).filter(|&i| !r[i] && !kept(i)).collect();
+        outside_region = runs_of_indices(&cells);
+    }
 
     let frame = opts
         .frame
