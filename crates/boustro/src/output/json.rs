@@ -48,25 +48,7 @@ impl ZoneRuns {
         if zones.is_empty() {
             return None;
         }
-        let runs = |m: &Vec<bool>| -> Vec<[u32; 3]> {
-            let cols = grid.cols() as usize;
-            let mut out = Vec::new();
-            for (r, line) in m.chunks(cols.max(1)).enumerate() {
-                let mut c = 0;
-                while c < line.len() {
-                    if !line[c] {
-                        c += 1;
-                        continue;
-                    }
-                    let c0 = c;
-                    while c < line.len() && line[c] {
-                        c += 1;
-                    }
-                    out.push([r as u32, c0 as u32, c as u32 - 1]);
-                }
-            }
-            out
-        };
+        let runs = |m: &Vec<bool>| row_runs(grid, |i| m.get(i) == Some(&true));
         Some(ZoneRuns {
             region: zones.region.as_ref().map(runs),
             keepout: zones.keepout.as_ref().map(runs),
@@ -105,8 +87,28 @@ impl ZoneRuns {
     }
 }
 
+/// Row runs `[row, first col, last col]` of the cells `mark` accepts (by index).
+pub(super) fn row_runs(grid: &Grid, mark: impl Fn(usize) -> bool) -> Vec<[u32; 3]> {
+    let mut out = Vec::new();
+    for r in 0..grid.rows() {
+        let mut c = 0;
+        while c < grid.cols() {
+            if !mark(grid.index(Cell::new(r, c))) {
+                c += 1;
+                continue;
+            }
+            let c0 = c;
+            while c < grid.cols() && mark(grid.index(Cell::new(r, c))) {
+                c += 1;
+            }
+            out.push([r, c0, c - 1]);
+        }
+    }
+    out
+}
+
 /// Runs of `true` as `[first, last]` index pairs.
-fn runs(flags: &[bool]) -> Vec<[usize; 2]> {
+pub(super) fn runs(flags: &[bool]) -> Vec<[usize; 2]> {
     let mut out: Vec<[usize; 2]> = Vec::new();
     for (k, &f) in flags.iter().enumerate() {
         if !f {

@@ -3,6 +3,7 @@
 //! colour per robot, its area tinted and the borders between areas drawn. Per-robot
 //! waypoints come from [`crate::output::plan_waypoints`] on each robot's plan.
 
+use crate::output::json::{row_runs, runs};
 use crate::output::waypoints::{Waypoint, WaypointMode, waypoints_with};
 use crate::output::{ZoneRuns, map_hash};
 use crate::plan::PlanOptions;
@@ -107,41 +108,6 @@ pub struct TeamDocument {
     pub robots: Vec<RobotRecord>,
 }
 
-/// Row runs of the cells `mark` accepts.
-fn row_runs(grid: &Grid, mark: impl Fn(usize) -> bool) -> Vec<[u32; 3]> {
-    let mut out = Vec::new();
-    for r in 0..grid.rows() {
-        let mut c = 0;
-        while c < grid.cols() {
-            if !mark(grid.index(Cell::new(r, c))) {
-                c += 1;
-                continue;
-            }
-            let c0 = c;
-            while c < grid.cols() && mark(grid.index(Cell::new(r, c))) {
-                c += 1;
-            }
-            out.push([r, c0, c - 1]);
-        }
-    }
-    out
-}
-
-/// Runs of `true` as `[first, last]` index pairs.
-fn index_runs(flags: &[bool]) -> Vec<[usize; 2]> {
-    let mut out: Vec<[usize; 2]> = Vec::new();
-    for (k, &f) in flags.iter().enumerate() {
-        if !f {
-            continue;
-        }
-        match out.last_mut() {
-            Some(r) if r[1] + 1 == k => r[1] = k,
-            _ => out.push([k, k]),
-        }
-    }
-    out
-}
-
 impl TeamDocument {
     /// The document for `team` on `grid`, with the validator's verdict `v` (from
     /// [`TeamPlan::validate`]) and, when the grid has a map frame, each robot's
@@ -186,7 +152,7 @@ impl TeamDocument {
                     waypoints: map.map(|(meta, mode)| {
                         waypoints_with(&p.path.cells, &cover, grid.rows(), meta, mode)
                     }),
-                    cover: index_runs(&cover),
+                    cover: runs(&cover),
                     path: p.path.cells.clone(),
                 }
             })
