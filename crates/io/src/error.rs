@@ -118,6 +118,15 @@ impl From<MapError> for LoadError {
     }
 }
 
+/// The line and column (from 1) of the first byte of `bytes` that is not UTF-8, for the
+/// error `e` of `std::str::from_utf8(bytes)`.
+pub(crate) fn utf8_error_at(bytes: &[u8], e: &std::str::Utf8Error) -> (usize, usize) {
+    let before = bytes.get(..e.valid_up_to()).unwrap_or_default();
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+    (line, column)
+}
+
 fn location(line: Option<u64>, column: Option<u64>) -> String {
     match (line, column) {
         (Some(l), Some(c)) => format!(":{l}:{c}"),

@@ -1,5 +1,6 @@
 //! Choosing a reader and turning pixels into a [`Grid`].
 
+use crate::error::utf8_error_at;
 use crate::raster::{Raster, decode_raster, read_raster};
 use crate::ros::{Occupancy, RosMapInfo, parse_ros_yaml};
 use crate::{LoadError, MapMeta};
@@ -213,9 +214,7 @@ fn read_text_bytes(path: &Path) -> Result<Vec<u8>, LoadError> {
 
 fn utf8<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a str, LoadError> {
     std::str::from_utf8(bytes).map_err(|e| {
-        let before = bytes.get(..e.valid_up_to()).unwrap_or_default();
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        let (line, column) = utf8_error_at(bytes, &e);
         LoadError::Map(MapError::Parse {
             path: path.to_path_buf(),
             line,
@@ -343,9 +342,7 @@ fn load_ros(path: &Path, opts: &LoadOptions) -> Result<LoadedMap, LoadError> {
     }
     let bytes = read_text_bytes(path)?;
     let text = std::str::from_utf8(&bytes).map_err(|e| {
-        let before = bytes.get(..e.valid_up_to()).unwrap_or_default();
-        let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-        let column = before.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        let (line, column) = utf8_error_at(&bytes, &e);
         LoadError::Yaml {
             path: path.to_path_buf(),
             line: Some(line as u64),
