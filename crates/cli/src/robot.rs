@@ -8,10 +8,9 @@ use boustro::grid::io::to_movingai;
 use boustro::output::{
     PngOptions, WaypointMode, path_geojson, plan_png, plan_waypoints, ros_path_yaml, waypoints_csv,
 };
-use boustro::robot::reduce::{inflate_cells_for, tool_cells_for};
+pub use boustro::robot::Prepared;
 use boustro::robot::{
-    Format, LoadError, LoadOptions, LoadedMap, MapMeta, PartialCells, ReduceOptions, Reduced,
-    UnknownCells, load, reduce,
+    Format, LoadError, LoadOptions, PartialCells, PrepareOptions, UnknownCells, load,
 };
 use clap::ValueEnum;
 use std::path::{Path, PathBuf};
@@ -179,8 +178,8 @@ impl RobotArgs {
         }
     }
 
-    fn load_options(&self, max_cells: u64) -> LoadOptions {
-        LoadOptions {
+    fn prepare_options(&self, max_cells: u64) -> PrepareOptions {
+        PrepareOptions {
             format: self.format.map(|f| match f {
                 FormatArg::Ros => Format::Ros,
                 FormatArg::Image => Format::Image,
@@ -191,46 +190,18 @@ impl RobotArgs {
                 UnknownArg::Obstacle => UnknownCells::Obstacle,
                 UnknownArg::Free => UnknownCells::Free,
             },
-            free_threshold: self
-                .free_threshold
-                .unwrap_or(LoadOptions::DEFAULT_FREE_THRESHOLD),
+            free_threshold: self.free_threshold,
             resolution_m: self.resolution,
+            tool_size_m: self.tool_size,
+            tool_cells: self.tool_cells,
+            partial_cells: self.partial_cells.map(|p| match p {
+                PartialArg::All => PartialCells::All,
+                PartialArg::Majority => PartialCells::Majority,
+                PartialArg::Any => PartialCells::Any,
+            }),
+            inflate_m: self.inflate,
             max_cells,
         }
-    }
-}
-
-/// A map read and reduced, ready to plan on.
-#[derive(Debug)]
-pub struct Prepared {
-    /// The map as read.
-    pub fine: LoadedMap,
-    /// The reduction, if a tool size or inflation was asked for.
-    pub reduced: Option<Reduced>,
-    /// The tool width asked for in metres, if given that way.
-    pub tool_m: Option<f64>,
-}
-
-impl Prepared {
-    /// The grid to plan on.
-    pub fn grid(&self) -> &Grid {
-        match &self.reduced {
-            Some(r) => &r.grid,
-            None => &self.fine.grid,
-        }
-    }
-
-    /// The map frame of the grid planned on.
-    pub fn meta(&self) -> Option<MapMeta> {
-        match &self.reduced {
-            Some(r) => r.meta,
-            None => self.fine.meta,
-        }
-    }
-
-    /// True for ROS and image maps, whose default start is in the largest free area.
-    pub fn is_robot_map(&self) -> bool {
-        matches!(self.fine.format, Format::Ros | Format::Image)
     }
 }
 
@@ -264,65 +235,15 @@ fn load_error(e: LoadError) -> anyhow::Error {
     }
 }
 
-/// Read `path` and reduce it as the options ask, checking every option against the map
-/// before any planning.
+/// Read `path` and reduce it as the options ask ([`boustro::robot::prepare`]), checking
+/// every option against the map before any planning (the waypoint outputs need a frame).
 pub fn prepare(path: &Path, args: &RobotArgs, max_cells: u64) -> Result<Prepared> {
-    let fine = load(path, &args.load_options(max_cells)).map_err(load_error)?;
-    if fine.format == Format::Ros {
-        if args.resolution.is_some() {
-            bail!(
-                "{}: --resolution is for maps without one; a ROS map's resolution comes from its YAML (expected no --resolution with a ROS map)",
-                path.display()
-            );
-        }
-        if args.free_threshold.is_some() {
-            bail!(
-                "{}: --free-threshold is for plain images; a ROS map's thresholds come from its YAML (expected free_thresh and occupied_thresh in the YAML, not --free-threshold)",
-                path.display()
-            );
-        }
-    }
-    let need_meta = |what: &str| -> Result<MapMeta> {
-        fine.meta.ok_or_else(|| {
-            anyhow::anyhow!(
-                "{}: {what} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS)",
-                path.display(),
-                fine.format.name()
-            )
-        })
-    };
-    let tool_cells = match (args.tool_size, args.tool_cells) {
-        (Some(m), _) => Some(tool_cells_for(m, need_meta("--tool-size")?.resolution_m)?),
-        (None, Some(0)) => bail!("--tool-cells 0 (expected at least 1 map cell per planned cell)"),
-        (None, k) => k,
-    };
-    let inflate_cells = match args.inflate {
-        Some(m) => inflate_cells_for(m, need_meta("--inflate")?.resolution_m)?,
-        None => 0,
-    };
+    let prepared =
+        boustro::robot::prepare(path, &args.prepare_options(max_cells)).map_err(load_error)?;
     for (flag, _) in args.waypoint_outputs() {
-        need_meta(flag)?;
+        prepared.frame_for(path, flag)?;
     }
-    let partial = match args.partial_cells {
-        None | Some(PartialArg::All) => PartialCells::All,
-        Some(PartialArg::Majority) => PartialCells::Majority,
-        Some(PartialArg::Any) => PartialCells::Any,
-    };
-    let reduced = if tool_cells.is_some() || inflate_cells > 0 || args.partial_cells.is_some() {
-        let opts = ReduceOptions {
-            tool_cells: tool_cells.unwrap_or(1),
-            partial,
-            inflate_cells,
-        };
-        Some(reduce(&fine.grid, fine.meta.as_ref(), &opts)?)
-    } else {
-        None
-    };
-    Ok(Prepared {
-        fine,
-        reduced,
-        tool_m: args.tool_size,
-    })
+    Ok(prepared)
 }
 
 /// Lines for the plan summary about how the map was read and reduced.

@@ -2,9 +2,10 @@
 //! `--start-pose`, `--end-pose` and `--end`, read onto the planned grid.
 
 use crate::robot::Prepared;
-use anyhow::{Result, bail};
+use anyhow::{Result, anyhow, bail};
+use boustro::robot::PoseError;
 use boustro::robot::zones::{CellMask, ZoneKind, load_zone};
-use boustro::{Cell, Grid, Zones};
+use boustro::{Cell, Zones};
 use std::path::{Path, PathBuf};
 
 /// Options of `plan` and `resume` for what to cover and where to start and end.
@@ -153,10 +154,10 @@ pub(crate) fn parse_point(text: &str) -> Result<(f64, f64), String> {
     }
 }
 
-/// The planned cell for a map-frame position: the cell holding it if the robot may be
-/// there, else the nearest such cell whose centre is within one tool width (one planned
-/// cell). Errors: no map frame, off the map, inside an obstacle of the map, or no
-/// allowed planned cell near enough.
+/// The planned cell for a map-frame position, by the library's rule
+/// ([`boustro::robot::pose_cell`]: the cell holding it if the robot may be there, else
+/// the nearest such cell within one tool width), outside the keep-out and, with
+/// `--stay-inside`, inside the region; the error names `flag` and `place`.
 pub fn pose_cell(
     p: &Prepared,
     zones: &Zones,
@@ -165,59 +166,12 @@ pub fn pose_cell(
     flag: &str,
     place: &str,
 ) -> Result<Cell> {
-    let (Some(fine_meta), Some(meta)) = (p.fine.meta, p.meta()) else {
-        bail!(
+    let rules = zones.rules(None);
+    p.pose_cell(|i| rules.allows(i), x, y).map_err(|e| match e {
+        PoseError::NoFrame => anyhow!(
             "{place}: {flag} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS, or a cell with --start/--end)",
             p.fine.format.name()
-        );
-    };
-    let fine = &p.fine.grid;
-    let Some(fc) = fine_meta.cell_at(fine.rows(), fine.cols(), x, y) else {
-        bail!(
-            "{place}: {flag} {x},{y} is off the map (expected a position inside the map's {:.3} x {:.3} m)",
-            fine.cols() as f64 * fine_meta.resolution_m,
-            fine.rows() as f64 * fine_meta.resolution_m
-        );
-    };
-    if !fine.is_free(fc) {
-        bail!(
-            "{place}: {flag} {x},{y} is inside an obstacle (map cell {fc}; expected a position in free space)"
-        );
-    }
-    let grid: &Grid = p.grid();
-    let rules = zones.rules(None);
-    let ok = |c: Cell| grid.is_free(c) && rules.allows(grid.index(c));
-    let here = meta.cell_at(grid.rows(), grid.cols(), x, y);
-    if let Some(c) = here
-        && ok(c)
-    {
-        return Ok(c);
-    }
-    // the nearest allowed planned cell within one tool width (one planned cell)
-    let res = meta.resolution_m;
-    let centre = here.unwrap_or(Cell::new(0, 0));
-    let mut best: Option<(f64, Cell)> = None;
-    for dr in -2i64..=2 {
-        for dc in -2i64..=2 {
-            let (r, c) = (centre.row as i64 + dr, centre.col as i64 + dc);
-            if r < 0 || c < 0 || r >= grid.rows() as i64 || c >= grid.cols() as i64 {
-                continue;
-            }
-            let cell = Cell::new(r as u32, c as u32);
-            if !ok(cell) {
-                continue;
-            }
-            let (cx, cy) = meta.cell_centre(grid.rows(), cell);
-            let d = ((cx - x).powi(2) + (cy - y).powi(2)).sqrt();
-            if d <= res + 1e-9 && best.is_none_or(|(bd, _)| d < bd) {
-                best = Some((d, cell));
-            }
-        }
-    }
-    match best {
-        Some((_, c)) => Ok(c),
-        None => bail!(
-            "{place}: {flag} {x},{y} has no free planned cell within one tool width ({res} m) outside the keep-out (expected a position the robot's footprint fits at)"
         ),
-    }
+        e => anyhow!("{place}: {flag} {e}"),
+    })
 }

@@ -44,6 +44,11 @@
 //!   cells as the polygon), but is forbidden when its square overlaps a keep-out area at
 //!   all; a planned cell is in the region only when all its fine cells are, and
 //!   forbidden when any is.
+//! - **One way to prepare a map** ([`prepare()`]): read, check the options against the
+//!   map (no `--resolution` for a ROS map, a frame for sizes in metres), reduce; and one
+//!   rule for a map-frame pose ([`pose_cell`]: the planned cell holding it, or the
+//!   nearest allowed one within one tool width). The command line and the Python package
+//!   both use them.
 //! - **Errors, not panics.** Every failure is a [`LoadError`] that prints as one line
 //!   naming the file (and line and column where the YAML parser gives them) and what was
 //!   expected.
@@ -80,6 +85,7 @@
 mod error;
 mod load;
 mod meta;
+mod prepare;
 mod raster;
 pub mod reduce;
 pub mod ros;
@@ -92,5 +98,6 @@ pub use load::{
     load_ros_from_bytes,
 };
 pub use meta::MapMeta;
+pub use prepare::{PoseError, PrepareOptions, Prepared, pose_cell, prepare};
 pub use reduce::{PartialCells, ReduceOptions, Reduced, reduce};
 pub use start::start_in_largest_area;

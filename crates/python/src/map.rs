@@ -3,10 +3,10 @@
 
 use crate::convert::{self, grid_to_array};
 use crate::errors;
-use boustro::robot::reduce::{ReduceOptions, inflate_cells_for, reduce, tool_cells_for};
 use boustro::robot::zones::{CellMask, ZoneKind, load_zone};
 use boustro::robot::{
-    CellCounts, Format, LoadOptions, MapMeta, PartialCells, Reduced, UnknownCells, load,
+    self, CellCounts, Format, MapMeta, PartialCells, PoseError, PrepareOptions, Prepared, Reduced,
+    UnknownCells, pose_cell,
 };
 use boustro::{Cell, Grid, Zones};
 use numpy::PyArray2;
@@ -139,8 +139,8 @@ impl Map {
     }
 
     /// The planned cell for a map-frame position, as the CLI's `--start-pose` /
-    /// `--end-pose`: the cell holding it if the robot may be there, else the nearest such
-    /// cell whose centre is within one tool width.
+    /// `--end-pose` (the library's [`pose_cell`]: the cell holding it if the robot may be
+    /// there, else the nearest such cell whose centre is within one tool width).
     pub fn pose_cell(
         &self,
         zones: &Zones,
@@ -149,66 +149,31 @@ impl Map {
         flag: &str,
         place: Option<&str>,
     ) -> PyResult<Cell> {
-        let place = |msg: String| errors::value(errors::ctx(place, &msg));
-        let (Some(fine_meta), Some(meta)) = (self.fine_meta, self.meta()) else {
-            return Err(place(format!(
-                "{flag} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS, or a cell with --start/--end)",
-                self.format_name()
-            )));
-        };
-        let fine = &self.fine;
-        let Some(fc) = fine_meta.cell_at(fine.rows(), fine.cols(), x, y) else {
-            return Err(place(format!(
-                "{flag} {x},{y} is off the map (expected a position inside the map's {:.3} x {:.3} m)",
-                fine.cols() as f64 * fine_meta.resolution_m,
-                fine.rows() as f64 * fine_meta.resolution_m
-            )));
-        };
-        if !fine.is_free(fc) {
-            return Err(place(format!(
-                "{flag} {x},{y} is inside an obstacle (map cell {fc}; expected a position in free space)"
-            )));
-        }
-        let grid = self.planned();
         let rules = zones.rules(None);
-        let ok = |c: Cell| grid.is_free(c) && rules.allows(grid.index(c));
-        let here = meta.cell_at(grid.rows(), grid.cols(), x, y);
-        if let Some(c) = here
-            && ok(c)
-        {
-            return Ok(c);
-        }
-        let res = meta.resolution_m;
-        let centre = here.unwrap_or(Cell::new(0, 0));
-        let mut best: Option<(f64, Cell)> = None;
-        for dr in -2i64..=2 {
-            for dc in -2i64..=2 {
-                let (r, c) = (centre.row as i64 + dr, centre.col as i64 + dc);
-                if r < 0 || c < 0 || r >= grid.rows() as i64 || c >= grid.cols() as i64 {
-                    continue;
-                }
-                let cell = Cell::new(r as u32, c as u32);
-                if !ok(cell) {
-                    continue;
-                }
-                let (cx, cy) = meta.cell_centre(grid.rows(), cell);
-                let d = ((cx - x).powi(2) + (cy - y).powi(2)).sqrt();
-                if d <= res + 1e-9 && best.is_none_or(|(bd, _)| d < bd) {
-                    best = Some((d, cell));
-                }
-            }
-        }
-        match best {
-            Some((_, c)) => Ok(c),
-            None => Err(place(format!(
-                "{flag} {x},{y} has no free planned cell within one tool width ({res} m) outside the keep-out (expected a position the robot's footprint fits at)"
-            ))),
-        }
+        let at = pose_cell(
+            &self.fine,
+            self.fine_meta.as_ref(),
+            self.reduced.as_ref(),
+            |i| rules.allows(i),
+            x,
+            y,
+        );
+        at.map_err(|e| {
+            let msg = match e {
+                PoseError::NoFrame => format!(
+                    "{flag} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS, or a cell with --start/--end)",
+                    self.format_name()
+                ),
+                e => format!("{flag} {e}"),
+            };
+            errors::value(errors::ctx(place, &msg))
+        })
     }
 }
 
 /// Read `path` and reduce it as the options ask, checking every option against the map
-/// before any planning (the CLI's `robot::prepare`).
+/// before any planning: the library's [`robot::prepare`], as the CLI calls it, after
+/// reading the options from their Python names.
 pub fn prepare(path: &Path, a: &LoadArgs) -> PyResult<Map> {
     let format = match &a.format {
         None => None,
@@ -228,9 +193,10 @@ pub fn prepare(path: &Path, a: &LoadArgs) -> PyResult<Map> {
         }
     };
     let partial = match a.partial_cells.as_deref() {
-        None | Some("all") => PartialCells::All,
-        Some("majority") => PartialCells::Majority,
-        Some("any") => PartialCells::Any,
+        None => None,
+        Some("all") => Some(PartialCells::All),
+        Some("majority") => Some(PartialCells::Majority),
+        Some("any") => Some(PartialCells::Any),
         Some(other) => {
             return Err(errors::value(format!(
                 "partial_cells {other:?} (expected all, majority or any)"
@@ -242,66 +208,22 @@ pub fn prepare(path: &Path, a: &LoadArgs) -> PyResult<Map> {
             "the argument '--tool-size <METERS>' cannot be used with '--tool-cells <K>' (expected tool_size or tool_cells, not both)",
         ));
     }
-    let opts = LoadOptions {
+    let opts = PrepareOptions {
         format,
         unknown,
-        free_threshold: a
-            .free_threshold
-            .unwrap_or(LoadOptions::DEFAULT_FREE_THRESHOLD),
+        free_threshold: a.free_threshold,
         resolution_m: a.resolution,
+        tool_size_m: a.tool_size,
+        tool_cells: a.tool_cells,
+        partial_cells: partial,
+        inflate_m: a.inflate,
         max_cells: a.max_cells,
     };
-    let fine = load(path, &opts).map_err(errors::load)?;
-    if fine.format == Format::Ros {
-        if a.resolution.is_some() {
-            return Err(errors::value(format!(
-                "{}: --resolution is for maps without one; a ROS map's resolution comes from its YAML (expected no --resolution with a ROS map)",
-                path.display()
-            )));
-        }
-        if a.free_threshold.is_some() {
-            return Err(errors::value(format!(
-                "{}: --free-threshold is for plain images; a ROS map's thresholds come from its YAML (expected free_thresh and occupied_thresh in the YAML, not --free-threshold)",
-                path.display()
-            )));
-        }
-    }
-    let need_meta = |what: &str| -> PyResult<MapMeta> {
-        fine.meta.ok_or_else(|| {
-            errors::value(format!(
-                "{}: {what} needs map coordinates, but this {} map has no resolution (expected a map with a frame: give --resolution METERS)",
-                path.display(),
-                fine.format.name()
-            ))
-        })
-    };
-    let tool_cells = match (a.tool_size, a.tool_cells) {
-        (Some(m), _) => {
-            Some(tool_cells_for(m, need_meta("--tool-size")?.resolution_m).map_err(errors::load)?)
-        }
-        (None, Some(0)) => {
-            return Err(errors::value(
-                "--tool-cells 0 (expected at least 1 map cell per planned cell)",
-            ));
-        }
-        (None, k) => k,
-    };
-    let inflate_cells = match a.inflate {
-        Some(m) => {
-            inflate_cells_for(m, need_meta("--inflate")?.resolution_m).map_err(errors::load)?
-        }
-        None => 0,
-    };
-    let reduced = if tool_cells.is_some() || inflate_cells > 0 || a.partial_cells.is_some() {
-        let ro = ReduceOptions {
-            tool_cells: tool_cells.unwrap_or(1),
-            partial,
-            inflate_cells,
-        };
-        Some(reduce(&fine.grid, fine.meta.as_ref(), &ro).map_err(errors::load)?)
-    } else {
-        None
-    };
+    let Prepared {
+        fine,
+        reduced,
+        tool_m,
+    } = robot::prepare(path, &opts).map_err(errors::load)?;
     // where `resume` finds the map again: the CLI's `map_file`
     let map_file = std::fs::canonicalize(path)
         .or_else(|_| std::path::absolute(path))
@@ -315,7 +237,7 @@ pub fn prepare(path: &Path, a: &LoadArgs) -> PyResult<Map> {
         reduced,
         path: Some(path.display().to_string()),
         map_file,
-        tool_m: a.tool_size,
+        tool_m,
     })
 }
 
