@@ -205,6 +205,9 @@ struct Buckets {
     len: usize,
 }
 
+/// `(row, column)` offsets of the directions, in the board's direction order.
+const EIGHT: [(i32, i32); 8] = boustro_grid::Connectivity::EIGHT_OFFSETS;
+
 /// Ring size: more than the largest key increase of a push (an A* `f` grows by at most
 /// twice a diagonal step under the octile estimate).
 const SPAN: usize = 128;
@@ -336,8 +339,12 @@ impl Board {
     pub fn octile(&self, a: usize, b: usize) -> u32 {
         let (ar, ac) = (a / self.w, a % self.w);
         let (br, bc) = (b / self.w, b % self.w);
-        let dr = ar.abs_diff(br) as u32;
-        let dc = ac.abs_diff(bc) as u32;
+        self.octile_of(ar.abs_diff(br) as u32, ac.abs_diff(bc) as u32)
+    }
+
+    /// [`Board::octile`] from the row and column differences.
+    #[inline]
+    pub fn octile_of(&self, dr: u32, dc: u32) -> u32 {
         let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
         if self.ndirs == 8 {
             (hi - lo) * STRAIGHT + lo * DIAGONAL
@@ -366,6 +373,10 @@ impl Search {
         self.dist[from] = 0;
         self.stamp[from] = g;
         self.parent[from] = u32::MAX;
+        // rows and columns from the popped cell's, so that the estimate takes no division
+        let w = board.w;
+        let (tr, tc) = ((to / w) as i32, (to % w) as i32);
+        let estimate = |r: i32, c: i32| board.octile_of(r.abs_diff(tr), c.abs_diff(tc));
         let h = board.octile(from, to);
         self.queue.reset(h);
         self.queue.push(h, from as u32);
@@ -373,7 +384,8 @@ impl Search {
         while let Some((f, p)) = self.queue.pop() {
             let p = p as usize;
             let d = self.dist[p];
-            if f > d + board.octile(p, to) {
+            let (pr, pc) = ((p / w) as i32, (p % w) as i32);
+            if f > d + estimate(pr, pc) {
                 continue;
             }
             if p == to {
@@ -403,7 +415,8 @@ impl Search {
                     self.stamp[q] = g;
                     self.dist[q] = nd;
                     self.parent[q] = p as u32;
-                    self.queue.push(nd + board.octile(q, to), q as u32);
+                    let (dr, dc) = EIGHT[dir];
+                    self.queue.push(nd + estimate(pr + dr, pc + dc), q as u32);
                 }
             }
         }

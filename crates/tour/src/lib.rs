@@ -61,7 +61,8 @@ pub enum Effort {
     /// Greedy cover walks only, no local search: time about linear in the cells.
     Fast,
     /// The default: the shortest greedy walk improved for length by 2-opt and Or-opt
-    /// (with kicks up to 200 000 reachable cells) and, up to 20 000, a low-turn variant;
+    /// with kicks (fewer a cell on larger maps) and, up to 20 000 reachable cells, a
+    /// low-turn variant;
     /// above 8 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
     #[default]
     Normal,
@@ -487,8 +488,9 @@ pub fn candidates(
 /// greedy constructions (each with a descent first up to [`QUICK_KICKS_UPTO`] cells),
 /// the shortest of them improved for length alone (2-opt and
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
-/// counting small maps as [`SMALL`] cells, and up to [`QUICK_FEW_KICKS_UPTO`]
-/// [`QUICK_FEW_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
+/// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
+/// [`QUICK_FEW_KICKS`] a cell, and above it a descent with short moves first and
+/// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
 /// low-turn descent from that order (turn cost [`DEFAULT_TURN`]) that gives [`choose`]
 /// a walk with fewer turns to prefer when it is nearly as short. One neighbour table
 /// serves both.
@@ -520,11 +522,7 @@ fn quick(
     let base = tsp::Params {
         // long moves pay where the kicks follow them; a descent alone does better with
         // short ones
-        window: if n <= QUICK_FEW_KICKS_UPTO {
-            QUICK_WINDOW
-        } else {
-            QUICK_WINDOW_LARGE
-        },
+        window: QUICK_WINDOW,
         ..tsp::Params::default()
     };
     let mut m = tsp::Metric::new(board, &base);
@@ -564,7 +562,14 @@ fn quick(
     } else if n <= QUICK_FEW_KICKS_UPTO {
         (n as f64 * QUICK_FEW_KICKS) as usize
     } else {
-        0
+        // large maps: a descent with short moves first (cheap, and it ends shorter than
+        // one with long moves), then the long moves and a few kicks
+        let short = tsp::Params {
+            window: QUICK_WINDOW_LARGE,
+            ..base
+        };
+        tsp::improve(&mut m, &mut ids, closed, &short, 0);
+        (n as f64 * QUICK_LARGE_KICKS) as usize
     };
     tsp::improve(&mut m, &mut ids, closed, &base, kicks);
     walks.push(walk_of(board, &m, &ids, s, opts, search, false));
@@ -591,13 +596,15 @@ const QUICK_FEW_KICKS_UPTO: usize = 200_000;
 /// Kicks a cell in [`quick`] above [`QUICK_KICKS_UPTO`] cells.
 const QUICK_FEW_KICKS: f64 = 0.1;
 
-/// Longest stretch of the order a move of [`quick`] reverses or shifts, up to
-/// [`QUICK_FEW_KICKS_UPTO`] cells: long moves close the long transitions of a greedy
-/// walk.
+/// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells.
+const QUICK_LARGE_KICKS: f64 = 0.02;
+
+/// Longest stretch of the order a move of [`quick`] reverses or shifts: long moves
+/// close the long transitions of a greedy walk.
 const QUICK_WINDOW: usize = 50_000;
 
-/// The same above [`QUICK_FEW_KICKS_UPTO`] cells, where no kick follows the descent
-/// (which ends shorter with short moves there).
+/// The same in the first descent above [`QUICK_FEW_KICKS_UPTO`] cells, before the
+/// long moves (a descent with short moves ends shorter there, and costs less).
 const QUICK_WINDOW_LARGE: usize = 1000;
 
 /// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the

@@ -87,34 +87,29 @@ pub(crate) struct Metric<'b> {
 /// `u8::MAX` where farther than [`TABLE_RADIUS`]). A walk of cost at most
 /// `TABLE_RADIUS` has at most four steps (five cost at least 145), and one that leaves
 /// the box cannot come back into it within four, so relaxing legal steps four times
-/// inside the box is exact.
-fn box_distances(board: &Board, p: usize, row: &mut [u8]) {
-    let w = board.w as isize;
+/// inside the box is exact. `offset` is [`box_offsets`] for the board's width.
+fn box_distances(board: &Board, p: usize, offset: &[isize; BOX_CELLS], row: &mut [u8]) {
     let center = (BOX * SIDE + BOX) as usize;
     row[center] = 0;
     // frontier: box indices whose distance changed in the last round
-    let mut frontier = [0u8; (SIDE * SIDE) as usize];
-    let mut next = [0u8; (SIDE * SIDE) as usize];
-    let mut in_next = [false; (SIDE * SIDE) as usize];
+    let mut frontier = [0u8; BOX_CELLS];
+    let mut next = [0u8; BOX_CELLS];
+    let mut in_next = [false; BOX_CELLS];
     frontier[0] = center as u8;
     let mut nf = 1;
     for _ in 0..4 {
         let mut nn = 0;
         for &b in &frontier[..nf] {
-            let (br, bc) = (b as i32 / SIDE - BOX, b as i32 % SIDE - BOX);
-            let q = (p as isize + br as isize * w + bc as isize) as usize;
+            let q = (p as isize + offset[b as usize]) as usize;
             let base = row[b as usize] as u32;
-            let mut moves = board.moves[q];
+            let to = &BOX_STEPS[b as usize];
+            // the legal steps that stay in the box
+            let mut moves = board.moves[q] & BOX_MOVES[b as usize];
             while moves != 0 {
                 let dir = moves.trailing_zeros() as usize;
                 moves &= moves - 1;
-                let (dr, dc) = STEPS[dir];
-                let (rr, rcol) = (br + dr, bc + dc);
-                if rr.abs() > BOX || rcol.abs() > BOX {
-                    continue;
-                }
                 let nd = base + if dir < 4 { STRAIGHT } else { DIAGONAL };
-                let r = ((rr + BOX) * SIDE + rcol + BOX) as usize;
+                let r = to[dir] as usize;
                 if nd <= TABLE_RADIUS && nd < row[r] as u32 {
                     row[r] = nd as u8;
                     if !in_next[r] {
@@ -134,6 +129,58 @@ fn box_distances(board: &Board, p: usize, row: &mut [u8]) {
             break;
         }
     }
+}
+
+/// Cells of the distance box.
+const BOX_CELLS: usize = (SIDE * SIDE) as usize;
+
+/// For each box index and direction, the box index one step that way (only read where
+/// [`BOX_MOVES`] allows the direction).
+const BOX_STEPS: [[u8; 8]; BOX_CELLS] = {
+    let mut t = [[0u8; 8]; BOX_CELLS];
+    let mut b = 0;
+    while b < BOX_CELLS {
+        let (br, bc) = (b as i32 / SIDE, b as i32 % SIDE);
+        let mut d = 0;
+        while d < 8 {
+            let (r, c) = (br + STEPS[d].0, bc + STEPS[d].1);
+            if r >= 0 && r < SIDE && c >= 0 && c < SIDE {
+                t[b][d] = (r * SIDE + c) as u8;
+            }
+            d += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// For each box index, the directions (as a move mask) whose step stays in the box.
+const BOX_MOVES: [u8; BOX_CELLS] = {
+    let mut t = [0u8; BOX_CELLS];
+    let mut b = 0;
+    while b < BOX_CELLS {
+        let (br, bc) = (b as i32 / SIDE, b as i32 % SIDE);
+        let mut d = 0;
+        while d < 8 {
+            let (r, c) = (br + STEPS[d].0, bc + STEPS[d].1);
+            if r >= 0 && r < SIDE && c >= 0 && c < SIDE {
+                t[b] |= 1 << d;
+            }
+            d += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// The position offset of each box index from the box's centre on a board `w` wide.
+fn box_offsets(w: usize) -> [isize; BOX_CELLS] {
+    let mut o = [0isize; BOX_CELLS];
+    for (b, o) in o.iter_mut().enumerate() {
+        let (dr, dc) = (b as i32 / SIDE - BOX, b as i32 % SIDE - BOX);
+        *o = dr as isize * w as isize + dc as isize;
+    }
+    o
 }
 
 /// `(row, column)` offsets of the directions N, E, S, W, NE, SE, SW, NW (the board's
@@ -183,15 +230,21 @@ impl<'b> Metric<'b> {
         let radius = params.radius.min(TABLE_RADIUS);
         let mut start = Vec::with_capacity(pos.len() + 1);
         let mut list = Vec::with_capacity(pos.len() * 24);
+        let offset = box_offsets(board.w);
         for (&p, row) in pos.iter().zip(table.chunks_exact_mut(cells)) {
-            box_distances(board, p as usize, row);
+            box_distances(board, p as usize, &offset, row);
             start.push(list.len() as u32);
-            let first = list.len();
-            list.extend(
-                (0..cells as u8)
-                    .filter(|&b| row[b as usize] > 0 && row[b as usize] as u32 <= radius),
-            );
-            list[first..].sort_unstable_by_key(|&b| (row[b as usize], b));
+            // nearest first, ties by box index: sorted as (distance, index) keys
+            let mut keys = [0u16; BOX_CELLS];
+            let mut nk = 0;
+            for (b, &d) in row.iter().enumerate() {
+                if d > 0 && d as u32 <= radius {
+                    keys[nk] = (d as u16) << 8 | b as u16;
+                    nk += 1;
+                }
+            }
+            keys[..nk].sort_unstable();
+            list.extend(keys[..nk].iter().map(|&k| k as u8));
         }
         start.push(list.len() as u32);
         Metric {
