@@ -449,6 +449,14 @@ pub(crate) fn improve(
         }
     }
     t.descend(m, None, 20 * n + 1000);
+    // a length-only order whose every link is one straight step is as short as any:
+    // no kick can shorten it (kept up to date from the kicks' changes)
+    let floor = (n as i64 - 1) * STRAIGHT as i64;
+    let mut length = if params.turn == 0 && kicks > 0 {
+        objective(m, t.seq, 0)
+    } else {
+        i64::MAX
+    };
     let mut rng = 0x2545_F491_4F6C_DD1Du64;
     let mut next = move || {
         rng ^= rng << 13;
@@ -458,13 +466,16 @@ pub(crate) fn improve(
     };
     let mut undo: Vec<Move> = Vec::new();
     for _ in 0..kicks {
+        if length <= floor {
+            break;
+        }
         if next() % 3 == 0 {
             // a run kick: the run of unit steps after a transition (with the one or two
             // runs after it, at random), moved whole
             let i = 1 + (next() as usize) % (last.max(2) - 1);
             let runs = 1 + (next() as usize) % BLOCK_RUNS;
             if let Some(mv) = t.run_kick(m, i, runs) {
-                t.kick(m, mv, &mut undo);
+                length = length.saturating_add(t.kick(m, mv, &mut undo));
             }
             continue;
         }
@@ -502,7 +513,7 @@ pub(crate) fn improve(
             k,
             rev: next() % 2 == 0,
         };
-        t.kick(m, mv, &mut undo);
+        length = length.saturating_add(t.kick(m, mv, &mut undo));
     }
 }
 
@@ -986,8 +997,9 @@ impl Tour<'_> {
     }
 
     /// One round of iterated local search: make `mv` (whatever it costs), descend, and
-    /// undo both unless the objective did not get worse. `undo` is scratch space.
-    fn kick(&mut self, m: &mut Metric<'_>, mv: Move, undo: &mut Vec<Move>) {
+    /// undo both unless the objective did not get worse; returns the change kept (0 when
+    /// undone). `undo` is scratch space.
+    fn kick(&mut self, m: &mut Metric<'_>, mv: Move, undo: &mut Vec<Move>) -> i64 {
         undo.clear();
         let mut total = self.delta(m, mv);
         let touched = self.apply_tracked(m, mv);
@@ -1001,7 +1013,9 @@ impl Tour<'_> {
                 self.apply_tracked(m, u);
             }
             self.clear_queue();
+            return 0;
         }
+        total
     }
 
     /// The best place (even if worse) for the run of unit steps that follows the first
