@@ -7,7 +7,7 @@ use boustro::astar::{AStar, Heuristic};
 use boustro::grid::components::Components;
 use boustro::metrics::{Report, validate_with};
 use boustro::output::{PlanDocument, SvgOptions, plan_svg};
-use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, default_start};
+use boustro::{Cell, Connectivity, Effort, Grid, PlanOptions, Zones, default_start};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::io::Write as _;
 
@@ -373,27 +373,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
     if let Some(k) = args.robots {
         return team::cmd_plan_team(args, k);
     }
-    team::check_single(&args)?;
-    let robot_outputs = args.robot.outputs();
-    if args.maps.len() > 1
-        && (args.json.is_some()
-            || args.svg.is_some()
-            || args.html.is_some()
-            || !robot_outputs.is_empty())
-    {
-        bail!(
-            "output files (--json, --svg, --html, --png, --csv, ...) take one map; give a single map or use them per map"
-        );
-    }
-    check_planner(&args.planning.planner)?;
-    // check output directories before planning, so a long plan does not fail at the end
-    for out in [&args.json, &args.svg, &args.html]
-        .into_iter()
-        .flatten()
-        .chain(robot_outputs)
-    {
-        files::check_writable(out)?;
-    }
+    check_plan_args(&args)?;
     let base = args.planning.options();
     let mut rows = Vec::new();
     for map in &args.maps {
@@ -419,27 +399,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         } else {
             zones.passable(grid)
         };
-        let start = match (args.start.first().copied(), args.zones.start_pose.first().copied()) {
-            (Some(s), _) => s,
-            (None, Some((x, y))) => {
-                zones::pose_cell(&prepared, &zones, x, y, "--start-pose", &args.zones.label(map))?
-            }
-            // the default start is one the zones allow
-            (None, None) if prepared.is_robot_map() => boustro::robot::start_in_largest_area(&allowed)
-                .with_context(|| {
-                    format!(
-                        "{}: the planned grid has no free cell (expected at least one free cell to cover)",
-                        map.display()
-                    )
-                })?,
-            (None, None) => default_start(&allowed)
-                .with_context(|| {
-                    format!(
-                        "{}: the map has no free cell (expected at least one free cell to cover)",
-                        map.display()
-                    )
-                })?,
-        };
+        let start = start_cell(&args, map, &prepared, &zones, &allowed)?;
         let opts = PlanOptions {
             end: args.zones.end_cell(&prepared, &zones, map)?,
             ..base.clone()
@@ -492,35 +452,110 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         ));
     }
     if args.maps.len() > 1 {
-        let mut out = std::io::stdout().lock();
-        let _ = writeln!(
-            out,
-            "| map | size | planner | cells | total path | A* | coverage density % | A* rate % | avg cell length | path efficiency | coverage % | length / LB | turns | valid |"
-        );
-        let _ = writeln!(
-            out,
-            "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
-        );
-        for (map, r, c, planner, m, ok) in rows {
-            let _ = writeln!(
-                out,
-                "| {} | {r}x{c} | {planner} | {} | {:.2} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {} | {} |",
-                map.display(),
-                m.cells,
-                m.total_path,
-                m.astar_transitions,
-                m.coverage_density_pct,
-                m.astar_transition_rate_pct,
-                m.average_cell_length,
-                m.path_efficiency,
-                m.coverage_pct,
-                m.length_over_lower_bound,
-                m.turns,
-                if ok { "yes" } else { "NO" }
-            );
-        }
+        print_table(rows);
     }
     Ok(())
+}
+
+/// Refuse before reading any map what cannot work: output files with several maps, an
+/// unknown planner, an output whose folder cannot be written (so that a long plan does
+/// not fail at the end).
+fn check_plan_args(args: &PlanArgs) -> Result<()> {
+    team::check_single(args)?;
+    let robot_outputs = args.robot.outputs();
+    if args.maps.len() > 1
+        && (args.json.is_some()
+            || args.svg.is_some()
+            || args.html.is_some()
+            || !robot_outputs.is_empty())
+    {
+        bail!(
+            "output files (--json, --svg, --html, --png, --csv, ...) take one map; give a single map or use them per map"
+        );
+    }
+    check_planner(&args.planning.planner)?;
+    for out in [&args.json, &args.svg, &args.html]
+        .into_iter()
+        .flatten()
+        .chain(robot_outputs)
+    {
+        files::check_writable(out)?;
+    }
+    Ok(())
+}
+
+/// The start of the plan of `map`: `--start`, the cell of `--start-pose`, or the default
+/// start on `allowed` (the planned grid without the cells the zones forbid).
+fn start_cell(
+    args: &PlanArgs,
+    map: &Path,
+    prepared: &robot::Prepared,
+    zones: &Zones,
+    allowed: &Grid,
+) -> Result<Cell> {
+    let start = match (
+        args.start.first().copied(),
+        args.zones.start_pose.first().copied(),
+    ) {
+        (Some(s), _) => s,
+        (None, Some((x, y))) => zones::pose_cell(
+            prepared,
+            zones,
+            x,
+            y,
+            "--start-pose",
+            &args.zones.label(map),
+        )?,
+        (None, None) if prepared.is_robot_map() => boustro::robot::start_in_largest_area(allowed)
+            .with_context(|| {
+            format!(
+                "{}: the planned grid has no free cell (expected at least one free cell to cover)",
+                map.display()
+            )
+        })?,
+        (None, None) => default_start(allowed).with_context(|| {
+            format!(
+                "{}: the map has no free cell (expected at least one free cell to cover)",
+                map.display()
+            )
+        })?,
+    };
+    Ok(start)
+}
+
+/// One row of the summary table of several maps: the map, its planned size, the planner,
+/// the metrics and whether the walk is valid.
+type TableRow = (PathBuf, u32, u32, String, Report, bool);
+
+/// The summary table of several maps' plans, on stdout.
+fn print_table(rows: Vec<TableRow>) {
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "| map | size | planner | cells | total path | A* | coverage density % | A* rate % | avg cell length | path efficiency | coverage % | length / LB | turns | valid |"
+    );
+    let _ = writeln!(
+        out,
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
+    for (map, r, c, planner, m, ok) in rows {
+        let _ = writeln!(
+            out,
+            "| {} | {r}x{c} | {planner} | {} | {:.2} | {} | {:.2} | {:.2} | {:.2} | {:.3} | {:.2} | {:.3} | {} | {} |",
+            map.display(),
+            m.cells,
+            m.total_path,
+            m.astar_transitions,
+            m.coverage_density_pct,
+            m.astar_transition_rate_pct,
+            m.average_cell_length,
+            m.path_efficiency,
+            m.coverage_pct,
+            m.length_over_lower_bound,
+            m.turns,
+            if ok { "yes" } else { "NO" }
+        );
+    }
 }
 
 /// Write the plan's files: `--json`, `--svg`, `--html` and the robot outputs (each
@@ -645,35 +680,7 @@ pub(crate) fn print_summary(
     }
     let z = &plan.zones;
     if !z.is_empty() {
-        // marked cells that are free on the map (planned cells of the zone)
-        let count = |m: &Option<Vec<bool>>| {
-            m.as_ref().map(|m| {
-                (0..grid.len())
-                    .filter(|&i| m[i] && grid.is_free_index(i))
-                    .count()
-            })
-        };
-        let mut parts = Vec::new();
-        let kept_out = |i: usize| z.keepout.as_ref().is_some_and(|k| k[i]);
-        let region = z.region.as_ref().map(|r| {
-            (0..grid.len())
-                .filter(|&i| r[i] && grid.is_free_index(i) && !kept_out(i))
-                .count()
-        });
-        if let Some(n) = region {
-            parts.push(format!(
-                "region {n} free planned cells outside the keep-out{}",
-                if z.stay_inside {
-                    ", transit inside it"
-                } else {
-                    ", transit may leave it"
-                }
-            ));
-        }
-        if let Some(n) = count(&z.keepout) {
-            parts.push(format!("keep-out {n} free planned cells (never entered)"));
-        }
-        out!("zones       {}", parts.join("; "));
+        out!("zones       {}", zones_summary(grid, z));
     }
     let what = if z.region.is_some() {
         "region cells"
@@ -701,6 +708,40 @@ pub(crate) fn print_summary(
         m.path_efficiency
     );
     out!("validator   {verdict}");
+}
+
+/// The zones of a plan in a line of the summary: the free planned cells of the region
+/// (outside the keep-out) and of the keep-out.
+fn zones_summary(grid: &Grid, z: &Zones) -> String {
+    // marked cells that are free on the map (planned cells of the zone)
+    let count = |m: &Option<Vec<bool>>| {
+        m.as_ref().map(|m| {
+            (0..grid.len())
+                .filter(|&i| m[i] && grid.is_free_index(i))
+                .count()
+        })
+    };
+    let mut parts = Vec::new();
+    let kept_out = |i: usize| z.keepout.as_ref().is_some_and(|k| k[i]);
+    let region = z.region.as_ref().map(|r| {
+        (0..grid.len())
+            .filter(|&i| r[i] && grid.is_free_index(i) && !kept_out(i))
+            .count()
+    });
+    if let Some(n) = region {
+        parts.push(format!(
+            "region {n} free planned cells outside the keep-out{}",
+            if z.stay_inside {
+                ", transit inside it"
+            } else {
+                ", transit may leave it"
+            }
+        ));
+    }
+    if let Some(n) = count(&z.keepout) {
+        parts.push(format!("keep-out {n} free planned cells (never entered)"));
+    }
+    parts.join("; ")
 }
 
 fn cmd_route(args: RouteArgs) -> Result<()> {
