@@ -31,7 +31,8 @@ pub struct ResumeArgs {
     #[arg(long, value_name = "N", required_unless_present = "covered")]
     pub done: Option<usize>,
     /// Cells already covered, as a mask in the formats of `--region` (marked = covered;
-    /// a planned cell counts when all its map cells are marked).
+    /// a planned cell counts when all its map cells are marked; a mask that marks nothing
+    /// plans everything again from where the robot is).
     #[arg(long, value_name = "FILE", conflicts_with = "done")]
     pub covered: Option<PathBuf>,
     /// Where the robot is now, map-frame X,Y in metres; default with --done: the last
@@ -160,14 +161,14 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         (None, Some(file)) => {
             let fine = load_zone(
                 file,
-                ZoneKind::Region,
+                ZoneKind::Covered,
                 prepared.fine.grid.rows(),
                 prepared.fine.grid.cols(),
                 prepared.fine.meta.as_ref(),
             )
             .with_context(|| format!("{}: --covered", args.plan.display()))?;
             let planned = match &prepared.reduced {
-                Some(r) => fine.on_planned(ZoneKind::Region, r),
+                Some(r) => fine.on_planned(ZoneKind::Covered, r),
                 None => fine,
             };
             (planned.as_slice().to_vec(), None, &doc.path[..])

@@ -184,3 +184,77 @@ fn outputs_never_overwrite_the_plan() {
     }
     assert_eq!(std::fs::read(&plan).unwrap(), before);
 }
+
+/// A binary PGM of `rows x cols` pixels, black (marked) at `marked`, white elsewhere.
+fn pgm(path: &Path, rows: usize, cols: usize, marked: &[(u64, u64)]) {
+    let mut px = vec![255u8; rows * cols];
+    for &(r, c) in marked {
+        px[r as usize * cols + c as usize] = 0;
+    }
+    let mut bytes = format!("P5\n{cols} {rows}\n255\n").into_bytes();
+    bytes.extend(px);
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn covered_masks_say_what_is_done_and_may_mark_nothing() {
+    let d = tempdir("covered");
+    let map = d.join("h3.map");
+    std::fs::copy(common::repo().join("maps/h3.map"), &map).unwrap();
+    let plan = d.join("plan.json");
+    let o = boustro(&["plan", s(&map), "--json", s(&plan)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = json(&plan);
+    let (rows, cols) = (
+        first["rows"].as_u64().unwrap() as usize,
+        first["cols"].as_u64().unwrap() as usize,
+    );
+    let mut every = cover_cells(&first, usize::MAX);
+    every.sort_unstable();
+    let stop = cells(&first).len() / 2;
+    let done = cover_cells(&first, stop);
+    let at = cells(&first)[stop];
+    let at = format!("{},{}", at.0, at.1);
+    // half done: the rest covers exactly the other cells, from where the robot is
+    let (mask, rest) = (d.join("done.pgm"), d.join("rest.json"));
+    pgm(&mask, rows, cols, &done);
+    let o = boustro(&[
+        "resume",
+        s(&plan),
+        "--covered",
+        s(&mask),
+        "--at",
+        &at,
+        "--json",
+        s(&rest),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("validator   valid"), "{}", stdout(&o));
+    let second = json(&rest);
+    let mut all = done.clone();
+    all.extend(cover_cells(&second, usize::MAX));
+    all.sort_unstable();
+    assert_eq!(all, every, "the two parts cover every cell once");
+    // nothing done yet: an empty mask plans every cell again
+    let (empty, again) = (d.join("nothing.pgm"), d.join("again.json"));
+    pgm(&empty, rows, cols, &[]);
+    let o = boustro(&[
+        "resume",
+        s(&plan),
+        "--covered",
+        s(&empty),
+        "--at",
+        &at,
+        "--json",
+        s(&again),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut fresh = cover_cells(&json(&again), usize::MAX);
+    fresh.sort_unstable();
+    assert_eq!(fresh, every);
+    // a mask of another size is refused with one line
+    pgm(&empty, rows + 1, cols, &[]);
+    let o = boustro(&["resume", s(&plan), "--covered", s(&empty), "--at", &at]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
+}

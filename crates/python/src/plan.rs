@@ -99,6 +99,7 @@ pub fn zone_item(
     let what = match kind {
         ZoneKind::Region => "region mask",
         ZoneKind::Keepout => "keep-out mask",
+        ZoneKind::Covered => "covered mask",
     };
     let grid = map.planned();
     if obj.cast::<numpy::PyUntypedArray>().is_ok() {

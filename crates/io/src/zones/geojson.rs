@@ -37,7 +37,7 @@ pub(super) fn read_polygons(
     let value: Value = serde_json::from_str(text).map_err(|e| json_err(path, &e))?;
     let mut polygons = Vec::new();
     collect(&value, path, Level::Top, None, &mut polygons)?;
-    if polygons.is_empty() {
+    if polygons.is_empty() && kind != ZoneKind::Covered {
         return Err(zone_err(
             path,
             format!(

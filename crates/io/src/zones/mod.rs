@@ -9,6 +9,7 @@
 //! |---|---|---|
 //! | [`ZoneKind::Region`] (area to cover) | GeoJSON: its centre is inside a polygon (even-odd, so holes are out); raster: its centre lies in a marked mask cell | **all** its fine cells are in the region |
 //! | [`ZoneKind::Keepout`] (forbidden) | GeoJSON: its square overlaps a polygon's interior with positive area; raster: its square overlaps a marked mask cell with positive area | **any** of its fine cells is forbidden |
+//! | [`ZoneKind::Covered`] (done, for resuming) | as for a region; the mask may mark nothing | **all** its fine cells are covered |
 //!
 //! The formats, chosen by the file's extension:
 //! - **GeoJSON** (`.geojson`, `.json`): a `Polygon` or `MultiPolygon`, or a `Feature` or
@@ -102,6 +103,10 @@ pub enum ZoneKind {
     Region,
     /// Forbidden areas: a planned cell is forbidden when any of its fine cells is.
     Keepout,
+    /// Cells already covered (`boustro resume --covered`): a planned cell counts as
+    /// covered when all its fine cells are, as for a region, but the mask may mark
+    /// nothing (nothing covered yet).
+    Covered,
 }
 
 impl ZoneKind {
@@ -109,7 +114,14 @@ impl ZoneKind {
         match self {
             ZoneKind::Region => "region",
             ZoneKind::Keepout => "keep-out",
+            ZoneKind::Covered => "covered",
         }
+    }
+
+    /// Whether a planned cell is marked only when all its fine cells are (else: when
+    /// any is).
+    fn whole(self) -> bool {
+        self != ZoneKind::Keepout
     }
 }
 
@@ -295,9 +307,10 @@ impl CellMask {
                     continue;
                 }
                 let mut fine = rr.flat_map(|fr| cc.clone().map(move |fc| Cell::new(fr, fc)));
-                let marked = match kind {
-                    ZoneKind::Region => fine.all(|f| self.contains(f)),
-                    ZoneKind::Keepout => fine.any(|f| self.contains(f)),
+                let marked = if kind.whole() {
+                    fine.all(|f| self.contains(f))
+                } else {
+                    fine.any(|f| self.contains(f))
                 };
                 if marked {
                     out.set(cell, true);

@@ -87,7 +87,14 @@ fn check_marked(
                 extents()
             ),
         )),
-        (ZoneKind::Keepout, 0) => Ok(()),
+        (ZoneKind::Keepout | ZoneKind::Covered, 0) => Ok(()),
+        (ZoneKind::Covered, n) => Err(zone_err(
+            path,
+            format!(
+                "none of the covered mask's {n} marked pixels holds a map cell centre; {} (expected a mask over the map)",
+                extents()
+            ),
+        )),
         (ZoneKind::Keepout, n) => Err(zone_err(
             path,
             format!(
@@ -123,7 +130,7 @@ fn resample(
     let (dx, dy) = local_m(meta, mmeta.origin[0], mmeta.origin[1]);
     let (res, mres) = (meta.resolution_m, mmeta.resolution_m);
     match kind {
-        ZoneKind::Region => {
+        ZoneKind::Region | ZoneKind::Covered => {
             // mask column of each map column's centre, mask row of each map row's centre
             let lookup = |centre_m: f64, offset: f64, n: u32| -> Option<u32> {
                 let i = ((centre_m - offset) / mres).floor();

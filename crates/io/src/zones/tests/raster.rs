@@ -137,6 +137,8 @@ fn planned_cells_need_all_fine_cells_for_the_region_and_any_for_keepout() {
     .unwrap();
     assert_eq!(ascii(&fine.on_planned(ZoneKind::Region, &r)), "#.\n..\n");
     assert_eq!(ascii(&fine.on_planned(ZoneKind::Keepout, &r)), "##\n.#\n");
+    // covered cells count as a region does: all fine cells done
+    assert_eq!(ascii(&fine.on_planned(ZoneKind::Covered, &r)), "#.\n..\n");
     // 3 x 3 fine with k = 2: the top planned row holds fine row 0 only (aligned to the
     // bottom edge), so two marked fine cells fill the top-left planned cell
     let grid = Grid::from_ascii("...\n...\n...").unwrap();
@@ -225,6 +227,11 @@ fn every_bad_zone_file_is_a_one_line_error() {
     let y = d.file("white.yaml", yaml("white.pgm", 1.0, [0.0; 3], 0));
     let e = err(&y, ZoneKind::Region, Some(&meta));
     assert!(e.contains("empty region"), "{e}");
+    // nothing covered yet is no error, plain or YAML
+    for f in [&white, &y] {
+        let m = load_zone(f, ZoneKind::Covered, 4, 4, Some(&meta)).unwrap();
+        assert_eq!(m.count(), 0);
+    }
     // a YAML mask wholly beside the map
     d.file("black.pgm", pgm(4, 4, |_| 0));
     let y = d.file("beside.yaml", yaml("black.pgm", 1.0, [4.0, 0.0, 0.0], 0));
