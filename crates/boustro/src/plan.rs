@@ -186,7 +186,8 @@ pub struct Plan {
     pub segments: Segments,
     /// The order the segments were swept in (only reachable ones), for the planners
     /// that sweep the paper's row segments; empty for `best`, whose walk is a sequence
-    /// of cover runs and shortest-path transitions (its legs).
+    /// of cover runs and shortest-path transitions (its legs), and for a plan with a
+    /// region, whose parts are swept one by one on grids of their own.
     pub order: Order,
     /// Free cells the start cannot reach, row-major.
     pub unreachable: Vec<Cell>,
