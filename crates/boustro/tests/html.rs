@@ -3,7 +3,7 @@
 //! pages on larger maps are measured by `cargo xtask html` (docs/html.md).
 
 use boustro::output::{
-    HtmlOptions, PlanDocument, WaypointMode, document_grid, document_html, plan_html,
+    HtmlOptions, PlanDocument, WaypointMode, document_grid, document_html, plan_html, team_html,
 };
 use boustro::{Effort, PlanOptions, generate};
 
@@ -40,6 +40,32 @@ fn a_512x512_plan_fits_in_2_mb() {
         let bound = (grid.len() / 8 + steps + 2 * plan.path.cells.len() / 8) * 4 / 3 + 64 * 1024;
         assert!(page.len() <= bound, "{planner}: {} > {bound}", page.len());
     }
+}
+
+#[test]
+fn a_512x512_team_of_4_fits_in_2_mb() {
+    use boustro::team::{TeamOptions, plan_team, spread_starts};
+    let grid = generate::random(512, 512, 0.2, 1);
+    let opts = TeamOptions {
+        plan: PlanOptions {
+            effort: Effort::Fast,
+            ..PlanOptions::default()
+        },
+        ..TeamOptions::default()
+    };
+    let starts = spread_starts(&grid, 4, opts.plan.connectivity).unwrap();
+    let team = plan_team(&grid, &starts, &opts).unwrap();
+    let page = team_html(&grid, &team, &HtmlOptions::default());
+    assert_self_contained(&page);
+    let steps: usize = team.robots.iter().map(|p| p.path.cells.len() - 1).sum();
+    eprintln!(
+        "512x512 random 20 %, 4 robots (fast): {} bytes for {steps} steps",
+        page.len()
+    );
+    assert!(page.len() <= 2 * 1024 * 1024, "{} bytes", page.len());
+    // bits of the map + at most a byte a step + the areas' runs, in base64, + the viewer
+    let bound = (grid.len() / 8 + steps + grid.rows() as usize * 64) * 4 / 3 + 64 * 1024;
+    assert!(page.len() <= bound, "{} > {bound}", page.len());
 }
 
 #[test]

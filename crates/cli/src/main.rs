@@ -39,7 +39,7 @@ const EXAMPLES_PLAN: &str = "Examples:
   boustro plan map.yaml --tool-size 0.3 --inflate 0.1 --waypoints turns --ros-path path.yaml --csv path.csv
   boustro plan floor.png --resolution 0.05 --tool-size 0.25 --json plan.json --export-grid planned.map
   boustro plan maps/h3.map --html h3.html
-  boustro plan maps/h3.map --robots 4 --json team.json --svg team.svg
+  boustro plan maps/h3.map --robots 4 --json team.json --svg team.svg --html team.html
   boustro plan map.yaml --tool-size 0.3 --robots 2 --start-pose 1,1 --start-pose=-2,0.5 --csv path.csv";
 
 const EXAMPLES_BATCH: &str = "Examples:
@@ -205,7 +205,8 @@ struct PlanArgs {
     #[arg(long, value_name = "FILE")]
     svg: Option<PathBuf>,
     /// Write one self-contained interactive HTML page of the plan: the walk playing over
-    /// the map, visit counts, metrics (one map only).
+    /// the map, visit counts, metrics (one map only). With --robots K, every robot's walk
+    /// in its colour over its area, all moving together step by step.
     #[arg(long, value_name = "FILE")]
     html: Option<PathBuf>,
     /// Print the time spent in each stage to stderr.

@@ -253,13 +253,28 @@ pub(crate) fn read_plan(path: &Path) -> Result<PlanDocument> {
         )
     })?;
     let value = serde_json::from_str::<serde_json::Value>(&text).ok();
-    if value.as_ref().is_some_and(|v| v.get("robots").is_some()) {
+    if is_team(value.as_ref()) {
         bail!(
-            "{}: this is a plan for several robots (expected the --json file of a one-robot boustro plan; resume or view each robot's walk from its own plan)",
+            "{}: this is a plan for several robots (expected the --json file of a one-robot boustro plan; resume each robot's walk from its own plan)",
             path.display()
         );
     }
-    let doc: PlanDocument = serde_json::from_str(&text).map_err(|e| {
+    plan_from_text(path, &text, value.as_ref())
+}
+
+/// Whether a plan's JSON (`None`: not JSON) is a team document (it has `robots`).
+pub(crate) fn is_team(value: Option<&serde_json::Value>) -> bool {
+    value.is_some_and(|v| v.get("robots").is_some())
+}
+
+/// A single plan's document from its JSON text (and that text read as a JSON value,
+/// if it is JSON), checked as `resume` and `view` need it.
+pub(crate) fn plan_from_text(
+    path: &Path,
+    text: &str,
+    value: Option<&serde_json::Value>,
+) -> Result<PlanDocument> {
+    let doc: PlanDocument = serde_json::from_str(text).map_err(|e| {
         anyhow::anyhow!(
             "{}:{}:{}: not a Boustro plan: {e} (expected the --json file of boustro plan)",
             path.display(),
@@ -267,7 +282,7 @@ pub(crate) fn read_plan(path: &Path) -> Result<PlanDocument> {
             e.column()
         )
     })?;
-    if value.as_ref().is_some_and(|v| v.get("cover").is_none()) {
+    if value.is_some_and(|v| v.get("cover").is_none()) {
         bail!(
             "{}: the plan has no `cover` runs (expected the --json file of boustro plan, which lists its cover waypoints)",
             path.display()

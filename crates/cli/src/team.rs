@@ -1,7 +1,7 @@
 //! `boustro plan MAP --robots K`: a team of robots on one map. The starts come from
 //! `--start` or `--start-pose` given K times, or are spread over the map; the outputs
-//! are the team's: one JSON document with a `robots` array, one picture with a colour
-//! per robot, and per-robot waypoint files (`--csv out.csv` writes `out-0.csv`,
+//! are the team's: one JSON document with a `robots` array, one picture and one
+//! interactive page with a colour per robot, and per-robot waypoint files (`--csv out.csv` writes `out-0.csv`,
 //! `out-1.csv`, ...; the same for `--ros-path` and `--geojson`).
 
 use crate::{PlanArgs, check_planner, files, robot, zones};
@@ -66,11 +66,10 @@ fn refuse_unsupported(args: &PlanArgs) -> Result<()> {
         ("--stay-inside", z.stay_inside),
         ("--end", z.end.is_some()),
         ("--end-pose", z.end_pose.is_some()),
-        ("--html", args.html.is_some()),
     ];
     if let Some((flag, _)) = unsupported.iter().find(|(_, given)| *given) {
         bail!(
-            "{flag} is not available with --robots (expected --keepout, --return-home and the outputs --json, --svg, --png, --csv, --ros-path, --geojson, --export-grid)"
+            "{flag} is not available with --robots (expected --keepout, --return-home and the outputs --json, --svg, --html, --png, --csv, --ros-path, --geojson, --export-grid)"
         );
     }
     Ok(())
@@ -108,6 +107,7 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
     let single: Vec<(&str, &Path)> = [
         ("--json", args.json.as_deref()),
         ("--svg", args.svg.as_deref()),
+        ("--html", args.html.as_deref()),
         ("--png", args.robot.png.as_deref()),
         ("--export-grid", args.robot.export_grid.as_deref()),
     ]
@@ -210,13 +210,21 @@ fn write_outputs(
     let grid = prepared.grid();
     let meta = prepared.meta();
     let mode = args.robot.waypoint_mode();
-    if let Some(out) = &args.json {
+    if args.json.is_some() || args.html.is_some() {
         let mut doc = TeamDocument::new(grid, team, v, meta.as_ref().map(|m| (m, mode)));
         doc.map_file = std::fs::canonicalize(map)
             .or_else(|_| std::path::absolute(map))
             .ok()
             .map(|p| p.display().to_string());
-        files::write_atomic_with(out, |w| doc.write_json(w))?;
+        if let Some(out) = &args.json {
+            files::write_atomic_with(out, |w| doc.write_json(w))?;
+        }
+        if let Some(out) = &args.html {
+            let page =
+                crate::view::team_page(&doc, Some(grid), &map.display().to_string(), u64::MAX)
+                    .with_context(|| map.display().to_string())?;
+            files::write_atomic(out, page.as_bytes())?;
+        }
     }
     if let Some(out) = &args.svg {
         let title = format!(

@@ -1,22 +1,27 @@
 //! `boustro view PLAN.json [--map MAP] -o OUT.html` and the `--html` output of `plan` and
-//! `resume`: one self-contained interactive page of a plan ([`boustro::output::document_html`]).
+//! `resume`: one self-contained interactive page of a plan ([`boustro::output::document_html`])
+//! or of a team plan (`plan --robots K`: [`boustro::output::team_document_html`]).
 
 use crate::files;
 use anyhow::{Result, bail};
 use boustro::Grid;
-use boustro::output::{HtmlError, HtmlOptions, PlanDocument, document_html, map_hash};
+use boustro::output::{
+    HtmlError, HtmlOptions, PlanDocument, TeamDocument, document_html, map_hash, team_document_html,
+};
 use std::path::{Path, PathBuf};
 
 pub const EXAMPLES: &str = "Examples:
   boustro plan maps/h3.map --json h3.json
   boustro view h3.json -o h3.html
   boustro view plan.json --map map-now.yaml -o plan.html
+  boustro plan maps/h3.map --robots 3 --json team.json
+  boustro view team.json -o team.html   (every robot in its colour)
   boustro plan maps/h3.map --html h3.html   (the same page, straight from plan)";
 
 /// Arguments of `boustro view`.
 #[derive(clap::Args, Debug)]
 pub struct ViewArgs {
-    /// A plan: the --json file of `boustro plan` or `boustro resume`.
+    /// A plan: the --json file of `boustro plan` (also with --robots K) or `boustro resume`.
     pub plan: PathBuf,
     /// Draw the plan over this map (same size as the planned grid) instead of the grid
     /// rebuilt from the plan's own segments.
@@ -58,34 +63,35 @@ pub fn cmd_view(args: ViewArgs) -> Result<()> {
         .collect();
     files::check_distinct(&inputs, &[("-o".to_string(), args.out.as_path())])?;
 
-    let doc = crate::resume::read_plan(&args.plan)?;
+    let doc = read_any_plan(&args.plan)?;
+    let (rows, cols, hash, map_file) = match &doc {
+        AnyPlan::One(d) => (d.rows, d.cols, &d.map_hash, &d.map_file),
+        AnyPlan::Team(d) => (d.rows, d.cols, &d.map_hash, &d.map_file),
+    };
     let plan = args.plan.display();
     let grid = match &args.map {
         None => None,
         Some(m) => {
             let g = crate::robot::load_grid(m, args.max_cells)?;
-            if (g.rows(), g.cols()) != (doc.rows, doc.cols) {
+            if (g.rows(), g.cols()) != (rows, cols) {
                 bail!(
-                    "{}: the plan {plan} is for a {} x {} grid, the map is {} x {} (expected the map it was planned on; for a plan on a reduced grid leave out --map: the plan's segments give its grid)",
+                    "{}: the plan {plan} is for a {rows} x {cols} grid, the map is {} x {} (expected the map it was planned on; for a plan on a reduced grid leave out --map: the plan's segments give its grid)",
                     m.display(),
-                    doc.rows,
-                    doc.cols,
                     g.rows(),
                     g.cols()
                 );
             }
-            if !doc.map_hash.is_empty() && map_hash(&g) != doc.map_hash {
+            if !hash.is_empty() && map_hash(&g) != *hash {
                 eprintln!(
-                    "boustro: warning: {} is not the map the plan {plan} was made on (map hash {}, the plan's {}); drawing the plan over it",
+                    "boustro: warning: {} is not the map the plan {plan} was made on (map hash {}, the plan's {hash}); drawing the plan over it",
                     m.display(),
                     map_hash(&g),
-                    doc.map_hash
                 );
             }
             Some(g)
         }
     };
-    let name = match (&args.map, &doc.map_file) {
+    let name = match (&args.map, map_file) {
         (Some(m), _) => m.display().to_string(),
         (None, Some(f)) => Path::new(f)
             .file_name()
@@ -93,7 +99,11 @@ pub fn cmd_view(args: ViewArgs) -> Result<()> {
             .unwrap_or_else(|| f.clone()),
         (None, None) => plan.to_string(),
     };
-    let page = page(&doc, grid.as_ref(), &name, args.max_cells).map_err(|e| match e {
+    let page = match &doc {
+        AnyPlan::One(d) => page(d, grid.as_ref(), &name, args.max_cells),
+        AnyPlan::Team(d) => team_page(d, grid.as_ref(), &name, args.max_cells),
+    };
+    let page = page.map_err(|e| match e {
         HtmlError::Grid(_) => anyhow::anyhow!(
             "{plan}: {e} (expected a plan of at most {} cells; raise --max-cells if this plan is intended)",
             args.max_cells
@@ -101,15 +111,54 @@ pub fn cmd_view(args: ViewArgs) -> Result<()> {
         e => anyhow::anyhow!("{plan}: {e}"),
     })?;
     files::write_atomic(&args.out, page.as_bytes())?;
-    out!(
-        "wrote {} ({} bytes): the plan's {} steps on its {} x {} grid",
-        args.out.display(),
-        page.len(),
-        doc.path.len().saturating_sub(1),
-        doc.rows,
-        doc.cols
-    );
+    match &doc {
+        AnyPlan::One(d) => out!(
+            "wrote {} ({} bytes): the plan's {} steps on its {rows} x {cols} grid",
+            args.out.display(),
+            page.len(),
+            d.path.len().saturating_sub(1),
+        ),
+        AnyPlan::Team(d) => out!(
+            "wrote {} ({} bytes): {} robots, makespan {} steps, on their {rows} x {cols} grid",
+            args.out.display(),
+            page.len(),
+            d.robots.len(),
+            d.makespan_steps,
+        ),
+    }
     Ok(())
+}
+
+/// A plan document read for `view`: a single robot's or a team's.
+enum AnyPlan {
+    One(Box<PlanDocument>),
+    Team(Box<TeamDocument>),
+}
+
+/// Read a plan's JSON: a team document (it has `robots`) or a single plan's (read and
+/// checked as `resume` reads it).
+fn read_any_plan(path: &Path) -> Result<AnyPlan> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: cannot read the plan: {e} (expected the --json file of boustro plan)",
+            path.display()
+        )
+    })?;
+    let value = serde_json::from_str::<serde_json::Value>(&text).ok();
+    if !crate::resume::is_team(value.as_ref()) {
+        return crate::resume::plan_from_text(path, &text, value.as_ref())
+            .map(|d| AnyPlan::One(Box::new(d)));
+    }
+    drop(value);
+    let doc: TeamDocument = serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}:{}:{}: not a Boustro team plan: {e} (expected the --json file of boustro plan --robots K)",
+            path.display(),
+            e.line(),
+            e.column()
+        )
+    })?;
+    Ok(AnyPlan::Team(Box::new(doc)))
 }
 
 /// The page of `doc` on `grid` (or the grid of its segments), titled after the map
@@ -126,4 +175,24 @@ pub fn page(
         max_cells,
     };
     document_html(doc, grid, &opts)
+}
+
+/// The page of the team document `doc` on `grid` (or the grid of its areas), titled
+/// after the map `name`.
+pub fn team_page(
+    doc: &TeamDocument,
+    grid: Option<&Grid>,
+    name: &str,
+    max_cells: u64,
+) -> Result<String, HtmlError> {
+    let opts = HtmlOptions {
+        title: Some(format!(
+            "{name} — {} robots, {} planner",
+            doc.robots.len(),
+            doc.planner
+        )),
+        frame: None,
+        max_cells,
+    };
+    team_document_html(doc, grid, &opts)
 }

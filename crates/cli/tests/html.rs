@@ -370,3 +370,152 @@ fn resume_writes_a_page_too() {
     let page = std::fs::read_to_string(&out).unwrap();
     assert!(page.starts_with("<!DOCTYPE html>") && page.contains("boustro-data"));
 }
+
+/// The strong colour (`#rrggbb`) of each robot of a team page, from its data block.
+fn robot_colours(page: &Path) -> Vec<[u8; 3]> {
+    let block = data_block(page);
+    let json = &block[block.find('>').unwrap() + 1..];
+    let data: serde_json::Value = serde_json::from_str(json).unwrap();
+    data["robots"]
+        .as_array()
+        .expect("a team page's robots")
+        .iter()
+        .map(|r| {
+            let h = r["colour"].as_str().unwrap();
+            let at = |k: usize| u8::from_str_radix(&h[k..k + 2], 16).unwrap();
+            [at(1), at(3), at(5)]
+        })
+        .collect()
+}
+
+/// Pixels of colour `c` inside the canvas.
+fn colour_pixels(img: &image::RgbImage, canvas: &serde_json::Value, c: [u8; 3]) -> usize {
+    let f = |k: usize| canvas[k].as_f64().unwrap_or(0.0).max(0.0) as u32;
+    let (x0, y0) = (f(0), f(1));
+    let (x1, y1) = ((x0 + f(2)).min(img.width()), (y0 + f(3)).min(img.height()));
+    let mut n = 0;
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            let d: i32 = (0..3)
+                .map(|i| (i32::from(p[i]) - i32::from(c[i])).abs())
+                .sum();
+            if d <= 24 {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn a_team_page_plays_every_robot_in_its_colour() {
+    if !have_chromium() {
+        return;
+    }
+    let dir = tempdir("team");
+    let (page, json) = make_page(&dir, "team", &["plan", "maps/h3.map", "--robots", "3"]);
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let makespan = doc["makespan_steps"].as_u64().unwrap();
+    let colours = robot_colours(&page);
+    assert_eq!(colours.len(), 3);
+
+    // each robot's walk grows between a quarter and three quarters of the makespan
+    let mut counts: Vec<Vec<usize>> = Vec::new();
+    for (k, at) in [0.25, 0.75].into_iter().enumerate() {
+        let l = open(&page, &format!("at={at}"), true, &dir, &format!("team{k}"));
+        assert_clean(&l.status, &format!("team #at={at}"));
+        assert_eq!(l.status["robots"], 3, "{}", l.status);
+        let step = l.status["step"].as_u64().unwrap();
+        assert_eq!(step, (at * makespan as f64).round() as u64, "{}", l.status);
+        let img = l.png.as_ref().unwrap();
+        counts.push(
+            colours
+                .iter()
+                .map(|&c| colour_pixels(img, &l.status["canvas"], c))
+                .collect(),
+        );
+    }
+    eprintln!("robot colour pixels at 25 and 75 %: {counts:?}");
+    for (i, (a, b)) in counts[0].iter().zip(&counts[1]).enumerate() {
+        assert!(
+            a < b && *a > 0,
+            "robot {i}'s walk does not grow: {a} pixels at 25 %, {b} at 75 %"
+        );
+    }
+
+    // the scrubber runs to the makespan, in steps
+    let l = open(&page, "at=1", false, &dir, "team-end");
+    assert_clean(&l.status, "team #at=1");
+    assert_eq!(l.status["last"], makespan, "{}", l.status);
+    assert_eq!(l.status["scrubMax"], makespan, "{}", l.status);
+    assert_eq!(l.status["scrubber"], makespan.to_string(), "{}", l.status);
+
+    // a cell robot 1 covers: the page says whose area it is and at which step
+    let robot = &doc["robots"][1];
+    let runs = robot["cover"].as_array().unwrap();
+    let run = &runs[runs.len() / 2];
+    let k = run[0].as_u64().unwrap() as usize;
+    let cell = &robot["path"][k];
+    let (r, c) = (cell[0].as_u64().unwrap(), cell[1].as_u64().unwrap());
+    let l = open(
+        &page,
+        &format!("at=0.5&hover={r},{c}"),
+        false,
+        &dir,
+        "team-hover",
+    );
+    assert_clean(&l.status, "team hover");
+    let text = l.status["hover"].as_str().unwrap();
+    assert!(
+        text.starts_with(&format!("cell {r},{c}: free, area of robot 1")),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("covered by robot 1 at step {k}")),
+        "{text} (expected robot 1 to cover it at step {k})"
+    );
+}
+
+#[test]
+fn view_draws_a_team_page_from_its_json() {
+    let dir = tempdir("team-view");
+    let (page, json) = make_page(&dir, "team", &["plan", "maps/h3.map", "--robots", "3"]);
+    assert!(data_block(&page).contains("\"robots\":[{"));
+    let (j, v) = (json.display().to_string(), dir.join("view.html"));
+    let o = boustro(&["view", &j, "-o", &v.display().to_string()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        common::stdout(&o).contains("3 robots, makespan"),
+        "{}",
+        common::stdout(&o)
+    );
+    assert_eq!(data_block(&v), data_block(&page));
+    let o = boustro(&[
+        "view",
+        &j,
+        "--map",
+        "maps/h3.map",
+        "-o",
+        &v.display().to_string(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(data_block(&v), data_block(&page));
+    // another map: refused in one line
+    let o = boustro(&[
+        "view",
+        &j,
+        "--map",
+        "maps/h1.map",
+        "-o",
+        &v.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("is for a 50 x 50 grid, the map is 5 x 5"),
+        "{err}"
+    );
+}

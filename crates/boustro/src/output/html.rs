@@ -1,4 +1,6 @@
-//! One self-contained, interactive HTML page of a plan ([`plan_html`], [`document_html`]).
+//! One self-contained, interactive HTML page of a plan ([`plan_html`], [`document_html`])
+//! or of a team plan ([`team_html`], [`team_document_html`]: every robot's walk in its
+//! colour, all moving together one step a tick).
 //!
 //! The page needs nothing but a browser: no network, no CDN. It holds one JSON block of
 //! compactly encoded data and a viewer (`viewer.html` beside this file, included at build
@@ -14,11 +16,17 @@
 //! - the walk: from the start, varints `count x 16 + code`: `code` 0-7 a run of `count`
 //!   steps east, south-east, south, south-west, west, north-west, north, north-east;
 //!   `code` 8 one jump by the two zigzag varints that follow (row and column change);
-//! - the cover waypoints: alternating run lengths of transit and cover path indices.
+//! - the cover waypoints: alternating run lengths of transit and cover path indices;
+//! - a team's robots (`"robots"`, in place of the single walk's fields): each its walk
+//!   and cover as above and its colours; their areas (`"areas"`) as varint pairs
+//!   (robot + 1 or 0, cells) over the free cells in row-major order.
 
-use crate::output::json::PlanDocument;
+use crate::Zones;
+use crate::output::json::{PlanDocument, ZoneRuns};
+use crate::output::team::{RobotRecord, TeamDocument, robot_colours};
 use crate::output::{ZoneShade, zone_runs_of};
-use crate::plan::Plan;
+use crate::plan::{Plan, PlanOptions};
+use crate::team::TeamPlan;
 use boustro_grid::{Cell, Grid, GridError};
 use boustro_io::MapMeta;
 use serde::Serialize;
@@ -130,6 +138,33 @@ pub enum HtmlError {
         /// The plan's columns.
         cols: u32,
     },
+    /// A team document has no robots.
+    #[error("the team plan has no robots (expected at least one entry in `robots`)")]
+    NoRobots,
+    /// A run of a robot's area lies outside the grid or before the run ahead of it.
+    #[error(
+        "area run (row {row}, columns {start}-{end}) lies outside the {rows} x {cols} grid or before the run ahead of it (expected row runs of the plan's map, in row-major order)"
+    )]
+    Area {
+        /// Its row.
+        row: u32,
+        /// First column.
+        start: u32,
+        /// Last column.
+        end: u32,
+        /// The plan's rows.
+        rows: u32,
+        /// The plan's columns.
+        cols: u32,
+    },
+    /// What is wrong with one robot of a team document.
+    #[error("robot {robot}: {source}")]
+    Robot {
+        /// The robot's number, from 0.
+        robot: usize,
+        /// What is wrong with it.
+        source: Box<HtmlError>,
+    },
     /// The cover runs are not increasing runs of path indices.
     #[error(
         "cover run [{first}, {last}] is not after the one before it or is outside the path of {len} cells (expected increasing runs of indices into path)"
@@ -233,12 +268,118 @@ pub fn document_html(
         }
     };
     let data = page_data(doc, grid, map.is_none(), opts)?;
-    let json = serde_json::to_string(&data)
+    Ok(render(&data, opts, "Boustro plan"))
+}
+
+/// The interactive page of a team plan on `grid`: every robot's walk in its own colour
+/// (the colours of [`crate::output::team_svg`]), its area tinted, all robots moving
+/// together one step a tick (the scrubber runs to the makespan in steps), and a
+/// metrics panel with the makespan, its lower bound and a line per robot. The plan is
+/// validated for the panel, as for the team JSON.
+///
+/// ```
+/// use boustro::{Cell, Grid, output::{team_html, HtmlOptions}, team::{plan_team, TeamOptions}};
+/// let grid = Grid::from_ascii("......\n.#....\n......").unwrap();
+/// let team = plan_team(&grid, &[Cell::new(0, 0), Cell::new(2, 5)], &TeamOptions::default()).unwrap();
+/// let html = team_html(&grid, &team, &HtmlOptions::default());
+/// assert!(html.starts_with("<!DOCTYPE html>") && html.contains("\"robots\":[{"));
+/// assert!(!html.contains("http://") && !html.contains("https://")); // nothing to fetch
+/// ```
+pub fn team_html(grid: &Grid, team: &TeamPlan, opts: &HtmlOptions) -> String {
+    let mut doc = TeamDocument::new(grid, team, &team.validate(grid), None);
+    if let Some(m) = &opts.frame {
+        doc.resolution_m = Some(m.resolution_m);
+        doc.origin = Some(m.origin);
+    }
+    match team_document_html(&doc, Some(grid), opts) {
+        Ok(page) => page,
+        Err(e) => error_page(opts, &e),
+    }
+}
+
+/// The grid a team document was planned on, as far as the document tells it: the cells
+/// of the robots' areas and the unreachable cells free, everything else blocked (a free
+/// cell under the keep-out is not in the document, so it comes out blocked). Refuses
+/// more than `max_cells` cells.
+///
+/// ```
+/// use boustro::{Cell, Grid, output::{team_document_grid, TeamDocument}, team::{plan_team, TeamOptions}};
+/// let grid = Grid::from_ascii("...#..\n.#....\n......").unwrap();
+/// let team = plan_team(&grid, &[Cell::new(0, 0), Cell::new(2, 5)], &TeamOptions::default()).unwrap();
+/// let doc = TeamDocument::new(&grid, &team, &team.validate(&grid), None);
+/// assert_eq!(team_document_grid(&doc, Grid::DEFAULT_CELL_LIMIT).unwrap(), grid);
+/// assert!(team_document_grid(&doc, 10).is_err());
+/// ```
+pub fn team_document_grid(doc: &TeamDocument, max_cells: u64) -> Result<Grid, HtmlError> {
+    let mut g = Grid::try_new(u64::from(doc.rows), u64::from(doc.cols), max_cells)?;
+    for (i, r) in doc.robots.iter().enumerate() {
+        for (at, n) in area_runs(&g, &r.area).map_err(|e| e.of_robot(i))? {
+            for k in at..at + n {
+                g.set_free(g.cell(k), true);
+            }
+        }
+    }
+    for (k, &c) in doc.unreachable.iter().enumerate() {
+        if !g.contains(c) {
+            return Err(outside_grid(&g, "unreachable cell", k, c));
+        }
+        g.set_free(c, true);
+    }
+    Ok(g)
+}
+
+/// The interactive page of a team document (as read from the team JSON of
+/// `boustro plan MAP --robots K`), drawn on `map` (the map it was planned on, or one of
+/// the same size), or without one on the grid rebuilt from the robots' areas
+/// ([`team_document_grid`]; a keep-out zone is then drawn whole).
+///
+/// ```
+/// use boustro::{Cell, Grid, output::{team_document_html, team_html, HtmlOptions, TeamDocument}, team::{plan_team, TeamOptions}};
+/// let grid = Grid::from_ascii("......\n.#....\n......").unwrap();
+/// let team = plan_team(&grid, &[Cell::new(0, 0), Cell::new(2, 5)], &TeamOptions::default()).unwrap();
+/// let doc = TeamDocument::new(&grid, &team, &team.validate(&grid), None);
+/// let read: TeamDocument = serde_json::from_str(&doc.to_json()).unwrap();
+/// let opts = HtmlOptions::default();
+/// // the JSON alone gives the same page
+/// assert_eq!(team_document_html(&read, None, &opts).unwrap(), team_html(&grid, &team, &opts));
+/// let other = Grid::from_ascii("..\n..").unwrap();
+/// assert!(team_document_html(&read, Some(&other), &opts).is_err());
+/// ```
+pub fn team_document_html(
+    doc: &TeamDocument,
+    map: Option<&Grid>,
+    opts: &HtmlOptions,
+) -> Result<String, HtmlError> {
+    let rebuilt;
+    let grid = match map {
+        Some(g) => g,
+        None => {
+            rebuilt = team_document_grid(doc, opts.max_cells)?;
+            &rebuilt
+        }
+    };
+    let data = team_page_data(doc, grid, map.is_none(), opts)?;
+    Ok(render(&data, opts, "Boustro team plan"))
+}
+
+/// The page of `data`, titled `opts.title` or `default_title`.
+fn render(data: &PageData, opts: &HtmlOptions, default_title: &str) -> String {
+    let json = serde_json::to_string(data)
         .unwrap_or_default()
         // nothing in the data may close the script element it sits in
         .replace('<', "\\u003c");
-    let title = escape(opts.title.as_deref().unwrap_or("Boustro plan"));
-    Ok(fill(&title, &json))
+    let title = escape(opts.title.as_deref().unwrap_or(default_title));
+    fill(&title, &json)
+}
+
+impl HtmlError {
+    /// This error, said of robot `robot` of a team.
+    fn of_robot(self, robot: usize) -> HtmlError {
+        HtmlError::Robot {
+            robot,
+            source: Box::new(self),
+        }
+    }
 }
 
 /// The template with its two marks replaced (each once, in order, so that neither
@@ -306,16 +447,55 @@ struct PageData {
     unreachable: String,
     keepout: String,
     outside: String,
+    /// One walk (its fields at the top level), or a team's (`robots`).
+    #[serde(flatten)]
+    walks: Walks,
+    frame: Option<Frame>,
+    planner: String,
+    /// The metrics panel, `[label, value]`.
+    metrics: Vec<[String; 2]>,
+}
+
+/// The walks of a page.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Walks {
+    /// A single robot's.
+    One(WalkData),
+    /// Several robots', in order, and their areas: over the free cells in row-major
+    /// order, varint pairs (robot + 1, or 0 for no area; cells in the run).
+    Team {
+        robots: Vec<RobotData>,
+        areas: String,
+    },
+}
+
+/// One walk.
+#[derive(Serialize)]
+struct WalkData {
     start: [u32; 2],
     end: [u32; 2],
     /// Cells in the walk (steps + 1).
     cells: usize,
     walk: String,
     cover: String,
-    frame: Option<Frame>,
-    planner: String,
-    /// The metrics panel, `[label, value]`.
-    metrics: Vec<[String; 2]>,
+}
+
+/// One robot of a team: its walk and its colours (strong: the walk; light: its area).
+#[derive(Serialize)]
+struct RobotData {
+    #[serde(flatten)]
+    walk: WalkData,
+    colour: String,
+    tint: String,
+}
+
+/// The shaded cells of a page, encoded, and whether the keep-out is drawn whole.
+struct Shades {
+    unreachable: String,
+    keepout: String,
+    outside: String,
+    whole_keepout: bool,
 }
 
 /// The page's data; `rebuilt`: `grid` comes from the document's segments, so keep-out
@@ -326,7 +506,77 @@ fn page_data(
     rebuilt: bool,
     opts: &HtmlOptions,
 ) -> Result<PageData, HtmlError> {
-    let (rows, cols) = (doc.rows, doc.cols);
+    check_size(grid, doc.rows, doc.cols)?;
+    let (walk, cover) = walk_data(grid, doc.start, &doc.path, &doc.cover)?;
+    let zones = doc
+        .zones
+        .as_ref()
+        .map(|z| z.to_zones(doc.rows, doc.cols))
+        .unwrap_or_default();
+    let shades = shades(grid, &doc.unreachable.cells, &zones, rebuilt)?;
+    let frame = frame_of(opts, doc.resolution_m, doc.origin);
+    let metrics = metric_rows(doc, grid, &cover, frame.as_ref(), shades.whole_keepout);
+    Ok(PageData {
+        format: 1,
+        rows: doc.rows,
+        cols: doc.cols,
+        connectivity: doc.connectivity,
+        grid: encode_grid(grid),
+        unreachable: shades.unreachable,
+        keepout: shades.keepout,
+        outside: shades.outside,
+        walks: Walks::One(walk),
+        frame,
+        planner: doc.planner.clone(),
+        metrics,
+    })
+}
+
+/// The team page's data; `rebuilt`: `grid` comes from the document's areas.
+fn team_page_data(
+    doc: &TeamDocument,
+    grid: &Grid,
+    rebuilt: bool,
+    opts: &HtmlOptions,
+) -> Result<PageData, HtmlError> {
+    check_size(grid, doc.rows, doc.cols)?;
+    if doc.robots.is_empty() {
+        return Err(HtmlError::NoRobots);
+    }
+    let robots = doc
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(i, r)| robot_data(grid, i, r).map_err(|e| e.of_robot(i)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let areas = encode_areas(grid, doc)?;
+    let zones = ZoneRuns {
+        region: None,
+        keepout: doc.keepout.clone(),
+        stay_inside: false,
+    }
+    .to_zones(doc.rows, doc.cols);
+    let shades = shades(grid, &doc.unreachable, &zones, rebuilt)?;
+    let frame = frame_of(opts, doc.resolution_m, doc.origin);
+    let metrics = team_metric_rows(doc, grid, frame.as_ref(), shades.whole_keepout);
+    Ok(PageData {
+        format: 1,
+        rows: doc.rows,
+        cols: doc.cols,
+        connectivity: doc.connectivity,
+        grid: encode_grid(grid),
+        unreachable: shades.unreachable,
+        keepout: shades.keepout,
+        outside: shades.outside,
+        walks: Walks::Team { robots, areas },
+        frame,
+        planner: doc.planner.clone(),
+        metrics,
+    })
+}
+
+/// The map must be the size the plan was made for.
+fn check_size(grid: &Grid, rows: u32, cols: u32) -> Result<(), HtmlError> {
     if (grid.rows(), grid.cols()) != (rows, cols) {
         return Err(HtmlError::MapSize {
             rows,
@@ -335,99 +585,181 @@ fn page_data(
             map_cols: grid.cols(),
         });
     }
-    let path = &doc.path;
-    let first = *path.first().ok_or(HtmlError::EmptyPath)?;
-    if first != doc.start {
-        return Err(HtmlError::Start {
-            start: doc.start,
-            first,
-        });
-    }
-    let outside = |what: &'static str, index: usize, cell: Cell| HtmlError::Outside {
+    Ok(())
+}
+
+fn outside_grid(grid: &Grid, what: &'static str, index: usize, cell: Cell) -> HtmlError {
+    HtmlError::Outside {
         what,
         index,
         cell,
-        rows,
-        cols,
-    };
-    if let Some((k, &c)) = path.iter().enumerate().find(|(_, c)| !grid.contains(**c)) {
-        return Err(outside("path cell", k, c));
+        rows: grid.rows(),
+        cols: grid.cols(),
     }
-    let cover = cover_flags(&doc.cover, path.len())?;
+}
 
-    // the map and its shaded cells
-    let grid_enc = encode_grid(grid);
-    let mut unreachable: Vec<usize> = Vec::with_capacity(doc.unreachable.cells.len());
-    for (k, &c) in doc.unreachable.cells.iter().enumerate() {
+/// A walk from `start` on `grid`, encoded, and the cover flag of each of its cells
+/// (from the document's cover runs).
+fn walk_data(
+    grid: &Grid,
+    start: Cell,
+    path: &[Cell],
+    cover_runs: &[[usize; 2]],
+) -> Result<(WalkData, Vec<bool>), HtmlError> {
+    let first = *path.first().ok_or(HtmlError::EmptyPath)?;
+    if first != start {
+        return Err(HtmlError::Start { start, first });
+    }
+    if let Some((k, &c)) = path.iter().enumerate().find(|(_, c)| !grid.contains(**c)) {
+        return Err(outside_grid(grid, "path cell", k, c));
+    }
+    let cover = cover_flags(cover_runs, path.len())?;
+    let end = *path.last().unwrap_or(&first);
+    let data = WalkData {
+        start: [first.row, first.col],
+        end: [end.row, end.col],
+        cells: path.len(),
+        walk: base64(&encode_walk(path)),
+        cover: base64(&encode_flags(&cover)),
+    };
+    Ok((data, cover))
+}
+
+/// Robot `i` of a team document: its walk and colours.
+fn robot_data(grid: &Grid, i: usize, r: &RobotRecord) -> Result<RobotData, HtmlError> {
+    let (walk, _) = walk_data(grid, r.start, &r.path, &r.cover)?;
+    let (colour, tint) = robot_colours(i);
+    Ok(RobotData { walk, colour, tint })
+}
+
+/// The robots' areas as one stream over the free cells of `grid`, row-major: varint
+/// pairs (label, cells), label `robot + 1` or 0 for a cell of no area. Blocked cells
+/// are skipped, so only a change of area starts a run.
+fn encode_areas(grid: &Grid, doc: &TeamDocument) -> Result<String, HtmlError> {
+    let mut label = vec![0u64; grid.len()];
+    for (i, r) in doc.robots.iter().enumerate() {
+        for (at, n) in area_runs(grid, &r.area).map_err(|e| e.of_robot(i))? {
+            label[at..at + n].fill(i as u64 + 1);
+        }
+    }
+    let mut out = Vec::new();
+    let mut run: Option<(u64, u64)> = None;
+    for (k, &l) in label.iter().enumerate() {
+        if !grid.is_free_index(k) {
+            continue;
+        }
+        match &mut run {
+            Some((a, n)) if *a == l => *n += 1,
+            _ => {
+                if let Some((a, n)) = run {
+                    varint(&mut out, a);
+                    varint(&mut out, n);
+                }
+                run = Some((l, 1));
+            }
+        }
+    }
+    if let Some((a, n)) = run {
+        varint(&mut out, a);
+        varint(&mut out, n);
+    }
+    Ok(base64(&out))
+}
+
+/// An area's row runs `[row, first col, last col]` as runs `(first index, length)`,
+/// refusing runs outside the grid or not in row-major order.
+fn area_runs(grid: &Grid, runs: &[[u32; 3]]) -> Result<Vec<(usize, usize)>, HtmlError> {
+    let (rows, cols) = (grid.rows(), grid.cols());
+    let mut out = Vec::with_capacity(runs.len());
+    let mut next = 0;
+    for &[row, start, end] in runs {
+        let at = row as usize * cols as usize + start as usize;
+        if row >= rows || start > end || end >= cols || at < next {
+            return Err(HtmlError::Area {
+                row,
+                start,
+                end,
+                rows,
+                cols,
+            });
+        }
+        let n = (end - start) as usize + 1;
+        out.push((at, n));
+        next = at + n;
+    }
+    Ok(out)
+}
+
+/// The unreachable, keep-out and outside-region cells of a page. On a grid rebuilt from
+/// a document (`rebuilt`) the keep-out was blocked for the planner, so all of it is
+/// drawn, and with `stay_inside` everything outside the region is shaded.
+fn shades(
+    grid: &Grid,
+    unreachable: &[Cell],
+    zones: &Zones,
+    rebuilt: bool,
+) -> Result<Shades, HtmlError> {
+    let mut cells: Vec<usize> = Vec::with_capacity(unreachable.len());
+    for (k, &c) in unreachable.iter().enumerate() {
         if !grid.contains(c) {
-            return Err(outside("unreachable cell", k, c));
+            return Err(outside_grid(grid, "unreachable cell", k, c));
         }
-        unreachable.push(grid.index(c));
+        cells.push(grid.index(c));
     }
-    unreachable.sort_unstable();
-    unreachable.dedup();
-    let zones = doc
-        .zones
-        .as_ref()
-        .map(|z| z.to_zones(rows, cols))
-        .unwrap_or_default();
-    let (mut keepout, mut outside_region) = (Vec::new(), Vec::new());
-    for (r, a, b, shade) in zone_runs_of(grid, &zones) {
-        let at = r as usize * cols as usize;
-        let run = (at + a as usize, (b - a) as usize);
-        match shade {
-            ZoneShade::KeptOut => keepout.push(run),
-            ZoneShade::OutsideRegion => outside_region.push(run),
-        }
-    }
-    // on the planner's grid the keep-out is blocked: draw all of it
+    cells.sort_unstable();
+    cells.dedup();
+    let (mut keepout, mut outside) = zone_cells(grid, zones);
     let whole_keepout = rebuilt && zones.keepout.is_some();
     if let (true, Some(k)) = (whole_keepout, &zones.keepout) {
         let cells: Vec<usize> = (0..k.len()).filter(|&i| k[i]).collect();
         keepout = runs_of_indices(&cells);
     }
-    // and with `stay_inside` the cells outside the region were blocked too: shade them
     if rebuilt
         && zones.stay_inside
         && let Some(r) = &zones.region
     {
         let kept = |i: usize| zones.keepout.as_ref().is_some_and(|k| k[i]);
         let cells: Vec<usize> = (0..r.len()).filter(|&i| !r[i] && !kept(i)).collect();
-        outside_region = runs_of_indices(&cells);
+        outside = runs_of_indices(&cells);
     }
-
-    let frame = opts
-        .frame
-        .map(|m| Frame {
-            resolution_m: m.resolution_m,
-            origin: m.origin,
-        })
-        .or_else(|| {
-            doc.resolution_m
-                .zip(doc.origin)
-                .map(|(resolution_m, origin)| Frame {
-                    resolution_m,
-                    origin,
-                })
-        });
-    let end = *path.last().unwrap_or(&first);
-    Ok(PageData {
-        format: 1,
-        rows,
-        cols,
-        connectivity: doc.connectivity,
-        grid: grid_enc,
-        unreachable: base64(&index_runs(&runs_of_indices(&unreachable))),
+    Ok(Shades {
+        unreachable: base64(&index_runs(&runs_of_indices(&cells))),
         keepout: base64(&index_runs(&keepout)),
-        outside: base64(&index_runs(&outside_region)),
-        start: [first.row, first.col],
-        end: [end.row, end.col],
-        cells: path.len(),
-        walk: base64(&encode_walk(path)),
-        cover: base64(&encode_flags(&cover)),
-        metrics: metric_rows(doc, grid, &cover, frame.as_ref(), whole_keepout),
-        frame,
-        planner: doc.planner.clone(),
+        outside: base64(&index_runs(&outside)),
+        whole_keepout,
+    })
+}
+
+/// Runs `(first index, length)` of row-major indices.
+type IndexRuns = Vec<(usize, usize)>;
+
+/// Runs of the free keep-out cells and of the free cells outside the region.
+fn zone_cells(grid: &Grid, zones: &Zones) -> (IndexRuns, IndexRuns) {
+    let (mut keepout, mut outside) = (Vec::new(), Vec::new());
+    for (r, a, b, shade) in zone_runs_of(grid, zones) {
+        let at = r as usize * grid.cols() as usize;
+        let run = (at + a as usize, (b - a) as usize);
+        match shade {
+            ZoneShade::KeptOut => keepout.push(run),
+            ZoneShade::OutsideRegion => outside.push(run),
+        }
+    }
+    (keepout, outside)
+}
+
+/// The map frame: the options' or else the document's.
+fn frame_of(
+    opts: &HtmlOptions,
+    resolution_m: Option<f64>,
+    origin: Option<[f64; 3]>,
+) -> Option<Frame> {
+    let meta = opts
+        .frame
+        .map(|m| (m.resolution_m, m.origin))
+        .or(resolution_m.zip(origin));
+    meta.map(|(resolution_m, origin)| Frame {
+        resolution_m,
+        origin,
     })
 }
 
@@ -447,7 +779,17 @@ fn cover_flags(runs: &[[usize; 2]], len: usize) -> Result<Vec<bool>, HtmlError> 
     Ok(flags)
 }
 
-/// The metrics panel.
+/// The metrics panel's rows as they are made.
+#[derive(Default)]
+struct Rows(Vec<[String; 2]>);
+
+impl Rows {
+    fn add(&mut self, label: impl Into<String>, value: impl Into<String>) {
+        self.0.push([label.into(), value.into()]);
+    }
+}
+
+/// The metrics panel of a single plan.
 fn metric_rows(
     doc: &PlanDocument,
     grid: &Grid,
@@ -456,52 +798,32 @@ fn metric_rows(
     whole_keepout: bool,
 ) -> Vec<[String; 2]> {
     let m = &doc.metrics;
-    let o = &doc.options;
-    let mut rows: Vec<[String; 2]> = Vec::new();
-    let mut row = |k: &str, v: String| rows.push([k.to_string(), v]);
-    row(
+    let mut rows = Rows::default();
+    rows.add(
         "planner",
         format!("{} ({}-connected)", doc.planner, doc.connectivity),
     );
-    let heuristic = serde_json::to_value(o.heuristic)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default();
-    let mut opts = format!(
-        "effort {}, turn weight {}, heuristic {heuristic}",
-        o.effort, o.turn_weight
-    );
-    if o.return_home {
-        opts.push_str(", return home");
-    }
-    if let Some(e) = o.end.filter(|_| !o.return_home) {
-        let _ = write!(opts, ", end {e}");
-    }
-    row("options", opts);
-    row("start", format!("{}", doc.start));
-    row(
+    rows.add("options", options_text(&doc.options));
+    rows.add("start", format!("{}", doc.start));
+    rows.add(
         "length",
         format!("{:.3} over {} steps", m.total_path, m.steps),
     );
-    row("lower bound", format!("{}", m.lower_bound));
-    row("length / LB", format!("{:.3}", m.length_over_lower_bound));
-    let (mut c, mut t) = (0.0, 0.0);
-    for (k, w) in doc.path.windows(2).enumerate() {
-        let d = w[0].euclidean(w[1]);
-        if cover[k + 1] { c += d } else { t += d }
-    }
-    row("cover", format!("length {c:.3}"));
-    row("transit", format!("length {t:.3}"));
-    row(
+    rows.add("lower bound", format!("{}", m.lower_bound));
+    rows.add("length / LB", format!("{:.3}", m.length_over_lower_bound));
+    let (c, t) = cover_and_transit(&doc.path, cover);
+    rows.add("cover", format!("length {c:.3}"));
+    rows.add("transit", format!("length {t:.3}"));
+    rows.add(
         "turns",
         format!("{} ({:.0} degrees)", m.turns, m.turn_degrees),
     );
-    row("revisits", format!("{}", m.revisits));
+    rows.add("revisits", format!("{}", m.revisits));
     let what = match doc.zones.as_ref().and_then(|z| z.region.as_ref()) {
         Some(_) => "region cells",
         None => "free cells",
     };
-    row(
+    rows.add(
         "coverage",
         format!(
             "{:.2} % of {} reachable {what}",
@@ -509,45 +831,175 @@ fn metric_rows(
         ),
     );
     if doc.unreachable.count > 0 {
-        row(
+        rows.add(
             "unreachable",
             format!("{} free cells", doc.unreachable.count),
         );
     }
     if let Some(z) = &doc.zones {
-        let count = |runs: &Option<Vec<[u32; 3]>>| {
-            runs.as_ref().map(|r| {
-                r.iter()
-                    .map(|&[_, a, b]| u64::from(b.saturating_sub(a)) + 1)
-                    .sum::<u64>()
-            })
-        };
-        let mut parts = Vec::new();
-        if let Some(n) = count(&z.region) {
-            parts.push(format!(
-                "region {n} cells{}",
-                if z.stay_inside {
-                    ", transit inside it"
-                } else {
-                    ""
-                }
-            ));
-        }
-        if let Some(n) = count(&z.keepout) {
-            parts.push(format!("keep-out {n} cells"));
-        }
-        row("zones", parts.join("; "));
-        if whole_keepout {
-            row(
-                "note",
-                "the map under the keep-out is not in the plan: the keep-out is drawn whole (give the map to draw it)".into(),
-            );
-        }
+        zone_rows(&mut rows, z, whole_keepout);
     }
     if m.collisions > 0 {
-        row("collisions", format!("{}", m.collisions));
+        rows.add("collisions", format!("{}", m.collisions));
     }
-    row(
+    map_rows(&mut rows, grid, frame);
+    rows.add("validator", doc.validation.clone());
+    rows.0
+}
+
+/// The metrics panel of a team plan: the team's figures, then a line per robot.
+fn team_metric_rows(
+    doc: &TeamDocument,
+    grid: &Grid,
+    frame: Option<&Frame>,
+    whole_keepout: bool,
+) -> Vec<[String; 2]> {
+    let mut rows = Rows::default();
+    let k = doc.robots.len();
+    rows.add(
+        "planner",
+        format!(
+            "{} ({}-connected), {k} robot{}",
+            doc.planner,
+            doc.connectivity,
+            if k == 1 { "" } else { "s" }
+        ),
+    );
+    rows.add("options", options_text(&doc.options));
+    let longest = doc
+        .robots
+        .iter()
+        .enumerate()
+        .max_by(|(a, x), (b, y)| x.length.total_cmp(&y.length).then(b.cmp(a)))
+        .map_or(0, |(i, _)| i);
+    rows.add(
+        "makespan",
+        format!(
+            "{:.3} (robot {longest}), {} steps",
+            doc.makespan, doc.makespan_steps
+        ),
+    );
+    let b = &doc.lower_bound;
+    rows.add(
+        "lower bound",
+        format!(
+            "{} (cells term {}, distance term {:.3})",
+            number(b.value),
+            number(b.cells_term),
+            b.distance_term
+        ),
+    );
+    rows.add("makespan / LB", format!("{:.3}", doc.makespan_over_bound));
+    rows.add(
+        "total",
+        format!("length {:.3} over {k} walks", doc.total_length),
+    );
+    for (i, r) in doc.robots.iter().enumerate() {
+        rows.add(
+            format!("robot {i}"),
+            format!(
+                "length {:.3} over {} steps, {} turns, {} cells covered (area {}), start {}",
+                r.length, r.steps, r.turns, r.cells_covered, r.area_cells, r.start
+            ),
+        );
+    }
+    rows.add(
+        "conflicts",
+        format!(
+            "{} vertex conflicts at unit speed (counted, not avoided)",
+            doc.vertex_conflicts
+        ),
+    );
+    if !doc.unreachable.is_empty() {
+        rows.add(
+            "unreachable",
+            format!("{} free cells no start reaches", doc.unreachable.len()),
+        );
+    }
+    if doc.keepout.is_some() {
+        let z = ZoneRuns {
+            region: None,
+            keepout: doc.keepout.clone(),
+            stay_inside: false,
+        };
+        zone_rows(&mut rows, &z, whole_keepout);
+    }
+    map_rows(&mut rows, grid, frame);
+    rows.add("validator", doc.validation.clone());
+    rows.0
+}
+
+/// A whole number without decimals, else with three.
+fn number(x: f64) -> String {
+    if x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// The planning options in one line.
+fn options_text(o: &PlanOptions) -> String {
+    let heuristic = serde_json::to_value(o.heuristic)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default();
+    let mut text = format!(
+        "effort {}, turn weight {}, heuristic {heuristic}",
+        o.effort, o.turn_weight
+    );
+    if o.return_home {
+        text.push_str(", return home");
+    }
+    if let Some(e) = o.end.filter(|_| !o.return_home) {
+        let _ = write!(text, ", end {e}");
+    }
+    text
+}
+
+/// The walked lengths of the cover steps and of the transit steps.
+fn cover_and_transit(path: &[Cell], cover: &[bool]) -> (f64, f64) {
+    let (mut c, mut t) = (0.0, 0.0);
+    for (k, w) in path.windows(2).enumerate() {
+        let d = w[0].euclidean(w[1]);
+        if cover[k + 1] { c += d } else { t += d }
+    }
+    (c, t)
+}
+
+/// The zones' rows: their sizes and, when the keep-out is drawn whole, why.
+fn zone_rows(rows: &mut Rows, z: &ZoneRuns, whole_keepout: bool) {
+    let count = |runs: &Option<Vec<[u32; 3]>>| {
+        runs.as_ref().map(|r| {
+            r.iter()
+                .map(|&[_, a, b]| u64::from(b.saturating_sub(a)) + 1)
+                .sum::<u64>()
+        })
+    };
+    let mut parts = Vec::new();
+    if let Some(n) = count(&z.region) {
+        let inside = if z.stay_inside {
+            ", transit inside it"
+        } else {
+            ""
+        };
+        parts.push(format!("region {n} cells{inside}"));
+    }
+    if let Some(n) = count(&z.keepout) {
+        parts.push(format!("keep-out {n} cells"));
+    }
+    rows.add("zones", parts.join("; "));
+    if whole_keepout {
+        rows.add(
+            "note",
+            "the map under the keep-out is not in the plan: the keep-out is drawn whole (give the map to draw it)",
+        );
+    }
+}
+
+/// The map's size and frame.
+fn map_rows(rows: &mut Rows, grid: &Grid, frame: Option<&Frame>) {
+    rows.add(
         "map",
         format!(
             "{} x {}, {} free",
@@ -557,7 +1009,7 @@ fn metric_rows(
         ),
     );
     if let Some(f) = frame {
-        row(
+        rows.add(
             "frame",
             format!(
                 "{} m per cell, origin ({}, {}, {})",
@@ -565,8 +1017,6 @@ fn metric_rows(
             ),
         );
     }
-    row("validator", doc.validation.clone());
-    rows
 }
 
 /// The map as bits or as runs of free cells, whichever is shorter.
@@ -857,6 +1307,126 @@ mod tests {
         assert_eq!(
             encode_grid(&Grid::from_ascii(&checker).unwrap()).enc,
             "bits"
+        );
+    }
+
+    /// The data block of a page, as JSON.
+    fn data_of(page: &str) -> serde_json::Value {
+        let open = "<script id=\"boustro-data\" type=\"application/json\">";
+        let at = page.find(open).unwrap() + open.len();
+        let len = page[at..].find("</script>").unwrap();
+        serde_json::from_str(&page[at..at + len]).unwrap()
+    }
+
+    /// The area label of every cell (0 for blocked cells and cells of no area), from
+    /// the pairs (label, cells) over the free cells.
+    fn decode_areas(grid: &Grid, b: &[u8]) -> Vec<u64> {
+        let mut free = (0..grid.len()).filter(|&k| grid.is_free_index(k));
+        let mut out = vec![0; grid.len()];
+        for pair in unvarints(b).chunks(2) {
+            for _ in 0..pair[1] {
+                out[free.next().unwrap()] = pair[0];
+            }
+        }
+        assert!(free.next().is_none(), "the areas end before the free cells");
+        out
+    }
+
+    #[test]
+    fn a_team_page_holds_every_robot_walk_area_and_colour() {
+        use crate::team::{TeamOptions, plan_team};
+        let grid = Grid::from_ascii("........\n.##.....\n........\n.....#..").unwrap();
+        let starts = [Cell::new(0, 0), Cell::new(3, 7), Cell::new(2, 3)];
+        let team = plan_team(&grid, &starts, &TeamOptions::default()).unwrap();
+        let page = team_html(&grid, &team, &HtmlOptions::default());
+        assert!(page.contains("<title>Boustro team plan</title>"));
+        let d = data_of(&page);
+        // the team's walks replace the single walk's fields
+        assert!(d.get("walk").is_none() && d.get("cells").is_none());
+        let robots = d["robots"].as_array().unwrap();
+        assert_eq!(robots.len(), 3);
+        let areas = decode_areas(&grid, &unbase64(d["areas"].as_str().unwrap()));
+        for (i, (r, p)) in robots.iter().zip(&team.robots).enumerate() {
+            let cells = &p.path.cells;
+            assert_eq!(r["cells"], cells.len());
+            assert_eq!(r["start"], serde_json::json!([cells[0].row, cells[0].col]));
+            let end = cells[cells.len() - 1];
+            assert_eq!(r["end"], serde_json::json!([end.row, end.col]));
+            let walk = unbase64(r["walk"].as_str().unwrap());
+            assert_eq!(decode_walk(cells[0], &walk), *cells, "robot {i}");
+            let cover = unbase64(r["cover"].as_str().unwrap());
+            assert_eq!(cover, encode_flags(&p.cover_flags(&grid)), "robot {i}");
+            let want: Vec<usize> = (0..grid.len())
+                .filter(|&k| team.split.area_of[k] == i as u32)
+                .collect();
+            let area: Vec<usize> = (0..grid.len())
+                .filter(|&k| areas[k] == i as u64 + 1)
+                .collect();
+            assert_eq!(area, want, "robot {i}'s area");
+            let (colour, tint) = robot_colours(i);
+            assert_eq!(
+                (r["colour"].as_str(), r["tint"].as_str()),
+                (Some(colour.as_str()), Some(tint.as_str()))
+            );
+        }
+        // the metrics panel: the makespan, its bound, the total, a line per robot
+        let labels: Vec<&str> = d["metrics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m[0].as_str().unwrap())
+            .collect();
+        for want in [
+            "makespan",
+            "lower bound",
+            "makespan / LB",
+            "total",
+            "robot 0",
+            "robot 1",
+            "robot 2",
+        ] {
+            assert!(labels.contains(&want), "no {want:?} in {labels:?}");
+        }
+        // a single plan's page keeps its walk at the top level
+        let one = plan_html(&grid, &team.robots[0], &HtmlOptions::default());
+        let d1 = data_of(&one);
+        assert!(d1.get("robots").is_none() && d1.get("walk").is_some());
+    }
+
+    #[test]
+    fn a_bad_team_document_names_its_robot() {
+        use crate::team::{TeamOptions, plan_team};
+        let grid = Grid::from_ascii("......\n......").unwrap();
+        let team = plan_team(
+            &grid,
+            &[Cell::new(0, 0), Cell::new(1, 5)],
+            &TeamOptions::default(),
+        )
+        .unwrap();
+        let doc = TeamDocument::new(&grid, &team, &team.validate(&grid), None);
+        let opts = HtmlOptions::default();
+        let mut bad = doc.clone();
+        bad.robots[1].path[0] = Cell::new(0, 1);
+        let e = team_document_html(&bad, Some(&grid), &opts).unwrap_err();
+        assert!(matches!(&e, HtmlError::Robot { robot: 1, .. }), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("robot 1: the plan's path begins at"),
+            "{e}"
+        );
+        let mut bad = doc.clone();
+        bad.robots[0].area.push([0, 0, 9]);
+        let e = team_document_grid(&bad, u64::MAX).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("robot 0: area run (row 0, columns 0-9)"),
+            "{e}"
+        );
+        let mut bad = doc;
+        bad.robots.clear();
+        assert_eq!(
+            team_document_html(&bad, Some(&grid), &opts),
+            Err(HtmlError::NoRobots)
         );
     }
 

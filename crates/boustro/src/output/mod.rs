@@ -10,7 +10,10 @@ mod svg;
 mod team;
 mod waypoints;
 
-pub use html::{HtmlError, HtmlOptions, document_grid, document_html, plan_html};
+pub use html::{
+    HtmlError, HtmlOptions, document_grid, document_html, plan_html, team_document_grid,
+    team_document_html, team_html,
+};
 pub use json::{
     PlanDocument, Unreachable, VisitRecord, ZoneRuns, map_hash, plan_json, plan_json_with_map,
 };

@@ -410,6 +410,12 @@ fn hex(c: Rgb<u8>) -> String {
     format!("#{:02x}{:02x}{:02x}", c.0[0], c.0[1], c.0[2])
 }
 
+/// Robot `i`'s colours as `#rrggbb`: strong (its walk, start and end) and light (its
+/// area), the same in the SVG, the PNG and the HTML page.
+pub(crate) fn robot_colours(i: usize) -> (String, String) {
+    (hex(strong(i)), hex(light(i)))
+}
+
 /// Draw a team plan as SVG: each robot's area tinted in its colour with the borders
 /// between areas drawn dark, obstacles grey, keep-out cells light red, cells no start
 /// reaches light grey; each walk in its robot's colour (cover solid, transit dashed), its
