@@ -1,0 +1,423 @@
+//! The budgets of [`crate::Effort`]: which constructions are built and how much local
+//! search improves them, by effort and the size of the map (counted in work, never in
+//! time).
+
+use crate::board::{Board, Search};
+use crate::walks::{expand, finish, first_visits, order_of, transposed, walk_of};
+use crate::{Coverage, Effort, Reference, TourOptions, greedy, score, sweep, tsp};
+use boustro_grid::{Cell, Grid};
+
+/// The greedy constructions' knobs: with and without the cut test, straight first,
+/// and room by room with and without the cut test.
+const KNOBS: [greedy::Knobs; 5] = [
+    greedy::Knobs {
+        avoid_split: true,
+        straight_first: false,
+        rooms: false,
+    },
+    greedy::Knobs {
+        avoid_split: false,
+        straight_first: false,
+        rooms: false,
+    },
+    greedy::Knobs {
+        avoid_split: true,
+        straight_first: true,
+        rooms: false,
+    },
+    greedy::Knobs {
+        avoid_split: true,
+        straight_first: false,
+        rooms: true,
+    },
+    greedy::Knobs {
+        avoid_split: false,
+        straight_first: false,
+        rooms: true,
+    },
+];
+
+/// [`Effort::Fast`]: the greedy walks as they come, no local search; above [`LARGE`]
+/// cells only the one without the cut test (faster, and shorter on open and random
+/// maps); and the hint's walk, if any.
+pub(crate) fn fast(
+    board: &Board,
+    s: usize,
+    opts: &TourOptions,
+    hint: Option<Vec<usize>>,
+    search: &mut Search,
+    walks: &mut Vec<Vec<Cell>>,
+) {
+    // the greedy walks as they come, no local search; above LARGE cells only the
+    // one without the cut test (faster, and shorter on open and random maps)
+    let ks = if board.targets > LARGE {
+        &KNOBS[1..2]
+    } else {
+        &KNOBS[..2]
+    };
+    for &k in ks {
+        if let Some(w) = greedy::walk(board, s, k, None, search) {
+            walks.push(finish(board, w, s, opts, search, false));
+        }
+    }
+    if let Some(h) = hint {
+        let mut seq = first_visits(board, &h);
+        if let Some(e) = opts.end.filter(|_| !opts.return_home) {
+            let e = board.pos(e);
+            seq.retain(|&p| p != e);
+            seq.push(e);
+        }
+        let w = expand(board, &seq, search);
+        walks.push(finish(board, w, s, opts, search, false));
+    }
+}
+
+/// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
+/// greedy constructions (each with a descent first up to [`QUICK_KICKS_UPTO`] cells),
+/// the shortest of them improved for length alone (2-opt and
+/// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
+/// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
+/// [`QUICK_FEW_KICKS`] a cell, and above it a descent with short moves first and
+/// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
+/// low-turn descent from that order (turn cost [`DEFAULT_TURN`]) that gives [`crate::choose`]
+/// a walk with fewer turns to prefer when it is nearly as short. One neighbour table
+/// serves both.
+pub(crate) fn quick(
+    board: &Board,
+    s: usize,
+    opts: &TourOptions,
+    hint: Option<Vec<usize>>,
+    search: &mut Search,
+    walks: &mut Vec<Vec<Cell>>,
+) {
+    let n = board.targets;
+    let rooms = (n <= QUICK_KICKS_UPTO)
+        .then(|| greedy::Rooms::new(board, s))
+        .flatten();
+    let mut built: Vec<Vec<usize>> = KNOBS[..2]
+        .iter()
+        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
+        .collect();
+    if rooms.is_some() {
+        built.extend(
+            KNOBS[3..]
+                .iter()
+                .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
+        );
+    }
+    let closed = opts.return_home || opts.end.is_some();
+    let base = tsp::Params {
+        // long moves pay where the kicks follow them; a descent alone does better with
+        // short ones
+        window: QUICK_WINDOW,
+        ..tsp::Params::default()
+    };
+    let mut m = tsp::Metric::new(board, &base);
+    // on small maps every construction gets a descent first, and the shortest after it
+    // goes on (which construction descends best is not the shortest one before)
+    let descend_all = n <= QUICK_KICKS_UPTO;
+    let mut pool: Vec<(i64, Vec<u32>)> = built
+        .iter()
+        .map(|w| {
+            let mut ids = order_of(board, &m, w, opts, false);
+            if descend_all {
+                tsp::improve(&mut m, &mut ids, closed, &base, 0);
+            }
+            (tsp::objective(&mut m, &ids, 0), ids)
+        })
+        .collect();
+    for w in built {
+        walks.push(finish(board, w, s, opts, search, false));
+    }
+    // the hint's order, improved like the constructions (it is no walk: it jumps)
+    if let Some(h) = hint {
+        let mut ids = order_of(board, &m, &h, opts, false);
+        if descend_all {
+            tsp::improve(&mut m, &mut ids, closed, &base, 0);
+        }
+        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+        pool.push((tsp::objective(&mut m, &ids, 0), ids));
+    }
+    // the shortest construction (ties to the earlier)
+    let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
+        return;
+    };
+    let (_, mut ids) = pool.swap_remove(k);
+    let small = n <= QUICK_KICKS_UPTO;
+    let kicks = if small {
+        kicks_for(n, QUICK_KICKS)
+    } else if n <= QUICK_FEW_KICKS_UPTO {
+        (n as f64 * QUICK_FEW_KICKS) as usize
+    } else {
+        // large maps: a descent with short moves first (cheap, and it ends shorter than
+        // one with long moves), then the long moves and a few kicks
+        let short = tsp::Params {
+            window: QUICK_WINDOW_LARGE,
+            ..base
+        };
+        tsp::improve(&mut m, &mut ids, closed, &short, 0);
+        (n as f64 * QUICK_LARGE_KICKS) as usize
+    };
+    tsp::improve(&mut m, &mut ids, closed, &base, kicks);
+    walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+    if small {
+        let low = tsp::Params {
+            turn: DEFAULT_TURN,
+            turn_links: true,
+            ..base
+        };
+        tsp::improve(&mut m, &mut ids, closed, &low, 0);
+        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+    }
+}
+
+/// Reachable cells up to which [`quick`] kicks and adds the low-turn descent.
+const QUICK_KICKS_UPTO: usize = 20_000;
+
+/// Kicks a cell in [`quick`].
+const QUICK_KICKS: f64 = 0.5;
+
+/// Reachable cells up to which [`quick`] still kicks, [`QUICK_FEW_KICKS`] a cell.
+const QUICK_FEW_KICKS_UPTO: usize = 200_000;
+
+/// Kicks a cell in [`quick`] above [`QUICK_KICKS_UPTO`] cells.
+const QUICK_FEW_KICKS: f64 = 0.1;
+
+/// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells.
+const QUICK_LARGE_KICKS: f64 = 0.02;
+
+/// Longest stretch of the order a move of [`quick`] reverses or shifts: long moves
+/// close the long transitions of a greedy walk.
+const QUICK_WINDOW: usize = 50_000;
+
+/// The same in the first descent above [`QUICK_FEW_KICKS_UPTO`] cells, before the
+/// long moves (a descent with short moves ends shorter there, and costs less).
+const QUICK_WINDOW_LARGE: usize = 1000;
+
+/// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the
+/// neighbour table takes about 100 bytes a cell: 300 MB at 3 million cells).
+const QUICK_UPTO: usize = 8_000_000;
+
+/// Continuations: from the result of variant `from`, steps of (turn cost, kicks per
+/// cell), each from the last. The lowest-turn order's steps below 20 find walks with
+/// fewer turns than the paper's close to the shortest where the other steps have none
+/// (on 10 %-random maps; measured in the commit that added them).
+const CONTINUATION: &[(usize, &[(u32, f64)])] = &[
+    (0, &[(30, 0.1), (60, 0.1)]),
+    (1, &[(12, 0.1), (9, 0.1), (6, 0.1)]),
+    (2, &[(30, 0.1), (20, 0.1), (15, 0.1), (12, 0.1), (9, 0.1)]),
+];
+
+/// Bisection steps on the turn cost where a continuation step crosses the paper's turn
+/// count.
+const BISECTIONS: usize = 2;
+
+/// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
+const DEFAULT_TURN: u32 = 15;
+
+/// Rounds of iterated local search for a map of `count` reachable cells: `per_cell`
+/// for each cell, counting small maps as [`SMALL`] cells (a kick on a small map is
+/// cheap, and its few candidates decide more there) but at most 10 a cell, and at most
+/// 50 000 in all.
+fn kicks_for(count: usize, per_cell: f64) -> usize {
+    ((count.max(SMALL) as f64 * per_cell) as usize)
+        .min(10 * count)
+        .min(50_000)
+}
+
+/// Maps of fewer reachable cells get the kicks of a map of this many (see [`kicks_for`]).
+const SMALL: usize = 2000;
+
+/// Reachable cells above which [`Effort::Fast`] keeps one greedy walk (the one without
+/// the cut test: faster, and shorter on open and random maps).
+pub(crate) const LARGE: usize = 200_000;
+
+/// The budget of a run, from the user's effort and the size of the map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Tier {
+    /// Greedy walks only.
+    Fast,
+    /// The default budget ([`quick`]).
+    Quick,
+    /// Everything.
+    Full,
+}
+
+impl Tier {
+    pub(crate) fn of(effort: Effort, count: usize) -> Tier {
+        match effort {
+            Effort::Fast => Tier::Fast,
+            Effort::Normal if count > QUICK_UPTO => Tier::Fast,
+            Effort::Normal => Tier::Quick,
+            Effort::Thorough => Tier::Full,
+        }
+    }
+}
+
+/// [`Effort::Thorough`], the full search of [`crate::candidates`]: every construction
+/// (greedy walks with and without rooms, the hint, row and column sweeps), three turn
+/// costs, the continuations between them and the bisections where they cross the
+/// reference's turn count, and the constructions themselves as low-turn fallbacks.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn thorough(
+    grid: &Grid,
+    cover: &Coverage<'_>,
+    start: Cell,
+    opts: &TourOptions,
+    board: &Board,
+    hint: Option<Vec<usize>>,
+    reference: Option<Reference>,
+    search: &mut Search,
+    walks: &mut Vec<Vec<Cell>>,
+) {
+    let paper_turns = reference.map_or(usize::MAX, |r| r.turns);
+    let targets = cover.targets;
+    let s = board.pos(start);
+    let rooms = greedy::Rooms::new(board, s);
+    let mut rows: Vec<Vec<usize>> = KNOBS
+        .iter()
+        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
+        .collect();
+    // (not last: the last row walk is also a low-turn fallback as it is)
+    rows.extend(hint);
+    rows.push(sweep::walk(board, s, search));
+    let t_grid = grid.transposed();
+    let t_start = Cell::new(start.col, start.row);
+    let t_reach = transposed(cover.reach, grid.rows() as usize, grid.cols() as usize);
+    let t_targets = targets.map(|t| transposed(t, grid.rows() as usize, grid.cols() as usize));
+    let t_board = Board::with_targets(&t_grid, &t_reach, t_targets.as_deref(), opts.connectivity);
+    let mut t_search = Search::new(t_board.free.len());
+    let t_s = t_board.pos(t_start);
+    let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
+
+    // (turn cost, start moves at turns too, kicks per cell, descend every construction)
+    // The same candidates whatever `turn_weight` is, so that a larger weight can only
+    // pick a walk with as few turns or fewer: length first (a turn is a tie-break worth
+    // 1/29 of a step), a low-turn variant, and a very low-turn one.
+    let variants: [(u32, bool, f64, bool); 3] = [
+        (1, false, 5.0, true),
+        (DEFAULT_TURN, true, 0.25, false),
+        (4 * DEFAULT_TURN, true, 0.1, false),
+    ];
+    let base = tsp::Params::default();
+    // with the return home the orders are closed tours (the start first and last), so
+    // the local search sees the way back
+    let closed = opts.return_home || opts.end.is_some();
+    let mut m_rows = tsp::Metric::new(board, &base);
+    let mut m_cols = tsp::Metric::new(&t_board, &base);
+    // the length variant's order, for the continuation below
+    let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
+    for &(turn, turn_links, per_cell, descend_all) in &variants {
+        let params = tsp::Params {
+            turn,
+            turn_links,
+            ..base
+        };
+        // (objective, transposed, order)
+        let mut pool: Vec<(i64, bool, Vec<u32>)> = Vec::new();
+
+        for (flip, walks_of) in [(false, &rows), (true, &cols)] {
+            let m = if flip { &mut m_cols } else { &mut m_rows };
+            let b = if flip { &t_board } else { board };
+            for w in walks_of.iter() {
+                let mut ids = order_of(b, m, w, opts, flip);
+                if descend_all {
+                    tsp::improve(m, &mut ids, closed, &params, 0);
+                }
+                pool.push((tsp::objective(m, &ids, turn), flip, ids));
+            }
+        }
+        // the best by objective (ties to the earlier construction)
+        let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
+            continue;
+        };
+        let (_, flip, mut ids) = pool.swap_remove(k);
+        let (b, m, search) = if flip {
+            (&t_board, &mut m_cols, &mut t_search)
+        } else {
+            (board, &mut m_rows, &mut *search)
+        };
+        let kicks = kicks_for(b.targets, per_cell);
+        tsp::improve(m, &mut ids, closed, &params, kicks);
+        let home = b.pos(if flip { t_start } else { start });
+        walks.push(walk_of(b, m, &ids, home, opts, search, flip));
+        finals.push((flip, ids));
+    }
+    // continuations: from the shortest order up to fewer turns and from the low-turn
+    // order down to shorter walks, a little at a time, each step from the last, to fill
+    // in walks between the variants
+    for &(from, steps) in CONTINUATION {
+        let Some((flip, ids)) = finals.get(from) else {
+            continue;
+        };
+        let (flip, mut ids) = (*flip, ids.clone());
+        let (b, m, search) = if flip {
+            (&t_board, &mut m_cols, &mut t_search)
+        } else {
+            (board, &mut m_rows, &mut *search)
+        };
+        let home = b.pos(if flip { t_start } else { start });
+        // the last step's (turn cost, order, fewer turns than the paper's)
+        let from_turn = variants.get(from).map_or(DEFAULT_TURN, |v| v.0);
+        let first = walks.get(from).map(|w| score(w).1 < paper_turns);
+        let mut last: Option<(u32, Vec<u32>, bool)> = first.map(|f| (from_turn, ids.clone(), f));
+        for &(turn, per_cell) in steps {
+            let params = tsp::Params {
+                turn,
+                turn_links: true,
+                ..base
+            };
+            let kicks = kicks_for(b.targets, per_cell);
+            tsp::improve(m, &mut ids, closed, &params, kicks);
+            let w = walk_of(b, m, &ids, home, opts, search, flip);
+            let fewer = score(&w).1 < paper_turns;
+            walks.push(w);
+            // the step crossed the paper's turn count: bisect the turn cost between the
+            // two, from the order with fewer turns, for the shortest walk that keeps them
+            if let Some((t0, ids0, f0)) = last.take()
+                && f0 != fewer
+            {
+                let (mut c_few, mut order, mut c_more) = if f0 {
+                    (t0, ids0, turn)
+                } else {
+                    (turn, ids.clone(), t0)
+                };
+                for _ in 0..BISECTIONS {
+                    let c = c_few.midpoint(c_more);
+                    if c == c_few || c == c_more {
+                        break;
+                    }
+                    let mut probe = order.clone();
+                    let params = tsp::Params {
+                        turn: c,
+                        turn_links: true,
+                        ..base
+                    };
+                    tsp::improve(m, &mut probe, closed, &params, kicks);
+                    let w = walk_of(b, m, &probe, home, opts, search, flip);
+                    if score(&w).1 < paper_turns {
+                        (c_few, order) = (c, probe);
+                    } else {
+                        c_more = c;
+                    }
+                    walks.push(w);
+                }
+            }
+            last = Some((turn, ids.clone(), fewer));
+        }
+    }
+    // the constructions themselves, unimproved, as low-turn fallbacks
+    for w in rows.iter().skip(rows.len() - 1) {
+        walks.push(finish(board, w.clone(), s, opts, search, false));
+    }
+    for w in &cols {
+        walks.push(finish(
+            &t_board,
+            w.clone(),
+            t_board.pos(t_start),
+            opts,
+            &mut t_search,
+            true,
+        ));
+    }
+}

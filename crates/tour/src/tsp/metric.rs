@@ -1,0 +1,363 @@
+//! The distances the local search reads: a box of exact distances around each cell,
+//! neighbour lists from it, and a bounded, memoised search beyond it.
+
+use super::{FAR, NONE, Params};
+use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
+use std::collections::HashMap;
+
+/// Cells with compact ids and the exact distances to the cells around each (from which
+/// the neighbour lists are read: about 70 bytes a cell in all).
+pub(crate) struct Metric<'b> {
+    board: &'b Board,
+    /// Board position of each id.
+    pos: Vec<u32>,
+    /// Id of each board position (`NONE` if not a reachable cell).
+    id: Vec<u32>,
+    /// Where the neighbour list of each id starts in `list` (one more entry at the end).
+    start: Vec<u32>,
+    /// The neighbour lists: box indices (into the id's `table` row) of the cells within
+    /// the radius, nearest first, ties by position (which is id order).
+    list: Vec<u8>,
+    /// Row and column of each id.
+    pub(super) rc: Vec<(i32, i32)>,
+    /// Exact distances to the cells of the `(2 BOX + 1)^2` box around each id (`u8::MAX`:
+    /// not within [`TABLE_RADIUS`]).
+    table: Vec<u8>,
+    memo: HashMap<(u32, u32), u32, Fast>,
+    beyond: std::collections::HashSet<(u32, u32), Fast>,
+    search: Search,
+    limit: usize,
+}
+
+/// The exact distances from `p` to the cells of its box (`row`, `SIDE * SIDE` entries,
+/// `u8::MAX` where farther than [`TABLE_RADIUS`]). A walk of cost at most
+/// `TABLE_RADIUS` has at most four steps (five cost at least 145), and one that leaves
+/// the box cannot come back into it within four, so relaxing legal steps four times
+/// inside the box is exact. `offset` is [`box_offsets`] for the board's width.
+fn box_distances(board: &Board, p: usize, offset: &[isize; BOX_CELLS], row: &mut [u8]) {
+    let center = (BOX * SIDE + BOX) as usize;
+    row[center] = 0;
+    // frontier: box indices whose distance changed in the last round
+    let mut frontier = [0u8; BOX_CELLS];
+    let mut next = [0u8; BOX_CELLS];
+    let mut in_next = [false; BOX_CELLS];
+    frontier[0] = center as u8;
+    let mut nf = 1;
+    for _ in 0..4 {
+        let mut nn = 0;
+        for &b in &frontier[..nf] {
+            let q = (p as isize + offset[b as usize]) as usize;
+            let base = row[b as usize] as u32;
+            let to = &BOX_STEPS[b as usize];
+            // the legal steps that stay in the box
+            let mut moves = board.moves[q] & BOX_MOVES[b as usize];
+            while moves != 0 {
+                let dir = moves.trailing_zeros() as usize;
+                moves &= moves - 1;
+                let nd = base + if dir < 4 { STRAIGHT } else { DIAGONAL };
+                let r = to[dir] as usize;
+                if nd <= TABLE_RADIUS && nd < row[r] as u32 {
+                    row[r] = nd as u8;
+                    if !in_next[r] {
+                        in_next[r] = true;
+                        next[nn] = r as u8;
+                        nn += 1;
+                    }
+                }
+            }
+        }
+        for &r in &next[..nn] {
+            in_next[r as usize] = false;
+        }
+        frontier[..nn].copy_from_slice(&next[..nn]);
+        nf = nn;
+        if nf == 0 {
+            break;
+        }
+    }
+}
+
+/// Cells of the distance box.
+const BOX_CELLS: usize = (SIDE * SIDE) as usize;
+
+/// For each box index and direction, the box index one step that way (only read where
+/// [`BOX_MOVES`] allows the direction).
+const BOX_STEPS: [[u8; 8]; BOX_CELLS] = {
+    let mut t = [[0u8; 8]; BOX_CELLS];
+    let mut b = 0;
+    while b < BOX_CELLS {
+        let (br, bc) = (b as i32 / SIDE, b as i32 % SIDE);
+        let mut d = 0;
+        while d < 8 {
+            let (r, c) = (br + STEPS[d].0, bc + STEPS[d].1);
+            if r >= 0 && r < SIDE && c >= 0 && c < SIDE {
+                t[b][d] = (r * SIDE + c) as u8;
+            }
+            d += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// For each box index, the directions (as a move mask) whose step stays in the box.
+const BOX_MOVES: [u8; BOX_CELLS] = {
+    let mut t = [0u8; BOX_CELLS];
+    let mut b = 0;
+    while b < BOX_CELLS {
+        let (br, bc) = (b as i32 / SIDE, b as i32 % SIDE);
+        let mut d = 0;
+        while d < 8 {
+            let (r, c) = (br + STEPS[d].0, bc + STEPS[d].1);
+            if r >= 0 && r < SIDE && c >= 0 && c < SIDE {
+                t[b] |= 1 << d;
+            }
+            d += 1;
+        }
+        b += 1;
+    }
+    t
+};
+
+/// The position offset of each box index from the box's centre on a board `w` wide.
+fn box_offsets(w: usize) -> [isize; BOX_CELLS] {
+    let mut o = [0isize; BOX_CELLS];
+    for (b, o) in o.iter_mut().enumerate() {
+        let (dr, dc) = (b as i32 / SIDE - BOX, b as i32 % SIDE - BOX);
+        *o = dr as isize * w as isize + dc as isize;
+    }
+    o
+}
+
+/// `(row, column)` offsets of the directions N, E, S, W, NE, SE, SW, NW (the board's
+/// direction order).
+const STEPS: [(i32, i32); 8] = boustro_grid::Connectivity::EIGHT_OFFSETS;
+
+/// Half the side of the distance box kept per cell.
+const BOX: i32 = 3;
+const SIDE: i32 = 2 * BOX + 1;
+/// Distances up to this many step-cost units are kept in the box table.
+const TABLE_RADIUS: u32 = BOX as u32 * DIAGONAL;
+
+/// A fast deterministic hasher for pairs of ids (multiplicative).
+#[derive(Clone, Copy, Default, Debug)]
+struct FastHasher(u64);
+
+impl std::hash::Hasher for FastHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ b as u64).wrapping_mul(0x51_7C_C1_B7_27_22_0A_95);
+        }
+    }
+    fn write_u32(&mut self, v: u32) {
+        self.0 = (self.0.rotate_left(32) ^ v as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+type Fast = std::hash::BuildHasherDefault<FastHasher>;
+
+impl<'b> Metric<'b> {
+    pub fn new(board: &'b Board, params: &Params) -> Metric<'b> {
+        let mut id = vec![NONE; board.free.len()];
+        let mut pos = Vec::with_capacity(board.count);
+        for p in board.cells() {
+            id[p] = pos.len() as u32;
+            pos.push(p as u32);
+        }
+        let rc: Vec<(i32, i32)> = pos
+            .iter()
+            .map(|&p| ((p as usize / board.w) as i32, (p as usize % board.w) as i32))
+            .collect();
+        let cells = (SIDE * SIDE) as usize;
+        let mut table = vec![u8::MAX; pos.len() * cells];
+        let radius = params.radius.min(TABLE_RADIUS);
+        let mut start = Vec::with_capacity(pos.len() + 1);
+        let mut list = Vec::with_capacity(pos.len() * 24);
+        let offset = box_offsets(board.w);
+        for (&p, row) in pos.iter().zip(table.chunks_exact_mut(cells)) {
+            box_distances(board, p as usize, &offset, row);
+            start.push(list.len() as u32);
+            // nearest first, ties by box index: sorted as (distance, index) keys
+            let mut keys = [0u16; BOX_CELLS];
+            let mut nk = 0;
+            for (b, &d) in row.iter().enumerate() {
+                if d > 0 && d as u32 <= radius {
+                    keys[nk] = (d as u16) << 8 | b as u16;
+                    nk += 1;
+                }
+            }
+            keys[..nk].sort_unstable();
+            list.extend(keys[..nk].iter().map(|&k| k as u8));
+        }
+        start.push(list.len() as u32);
+        Metric {
+            board,
+            pos,
+            id,
+            start,
+            list,
+            rc,
+            table,
+            memo: HashMap::default(),
+            beyond: std::collections::HashSet::default(),
+            search: Search::new(board.free.len()),
+            limit: params.search_limit,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn id_of(&self, p: usize) -> u32 {
+        self.id[p]
+    }
+
+    pub fn pos_of(&self, i: u32) -> usize {
+        self.pos[i as usize] as usize
+    }
+
+    /// The cells within the neighbour-list radius of `a` (not `a`), as `(id, distance)`
+    /// nearest first, ties by id.
+    pub fn neighbours(&self, a: u32) -> Near {
+        self.near(a, u32::MAX)
+    }
+
+    /// The cells one legal step from `a`, as `(id, distance)` nearest first, ties by id.
+    pub fn adjacent(&self, a: u32) -> Near {
+        self.near(a, DIAGONAL)
+    }
+
+    /// The first entries of `a`'s neighbour list, up to distance `radius`.
+    fn near(&self, a: u32, radius: u32) -> Near {
+        let mut out = Near {
+            buf: [(0, 0); 64],
+            len: 0,
+        };
+        let row = &self.table[a as usize * (SIDE * SIDE) as usize..][..(SIDE * SIDE) as usize];
+        let p = self.pos[a as usize] as isize;
+        let w = self.board.w as isize;
+        let list = &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize];
+        for &b in list {
+            let d = row[b as usize] as u32;
+            if d > radius {
+                break;
+            }
+            let (dr, dc) = (
+                b as isize / SIDE as isize - BOX as isize,
+                b as isize % SIDE as isize - BOX as isize,
+            );
+            out.buf[out.len] = (self.id[(p + dr * w + dc) as usize], d);
+            out.len += 1;
+        }
+        out
+    }
+
+    /// The exact distance from the table (`true`) when `b` is in `a`'s box and within
+    /// [`TABLE_RADIUS`], else a lower bound (`false`).
+    #[inline]
+    pub fn table_or_lower(&self, a: u32, b: u32) -> (u32, bool) {
+        if a == b {
+            return (0, true);
+        }
+        match self.boxed(a, b) {
+            Some(u8::MAX) => (self.lower(a, b).max(TABLE_RADIUS + 1), false),
+            Some(t) => (t as u32, true),
+            None => (self.lower(a, b), false),
+        }
+    }
+
+    /// The table entry of `b` in `a`'s box (`u8::MAX`: farther than [`TABLE_RADIUS`]),
+    /// `None` when `b` is outside the box.
+    #[inline]
+    fn boxed(&self, a: u32, b: u32) -> Option<u8> {
+        let (ra, ca) = self.rc[a as usize];
+        let (rb, cb) = self.rc[b as usize];
+        let (dr, dc) = (rb - ra, cb - ca);
+        (dr.unsigned_abs() <= BOX as u32 && dc.unsigned_abs() <= BOX as u32).then(|| {
+            self.table
+                [a as usize * (SIDE * SIDE) as usize + ((dr + BOX) * SIDE + dc + BOX) as usize]
+        })
+    }
+
+    /// A lower bound on [`Metric::d`] from the cells' rows and columns alone (octile, or
+    /// Manhattan when four-connected).
+    #[inline]
+    pub fn lower(&self, a: u32, b: u32) -> u32 {
+        let (ra, ca) = self.rc[a as usize];
+        let (rb, cb) = self.rc[b as usize];
+        let (dr, dc) = (ra.abs_diff(rb), ca.abs_diff(cb));
+        let (lo, hi) = if dr < dc { (dr, dc) } else { (dc, dr) };
+        if self.board.ndirs == 8 {
+            (hi - lo) * STRAIGHT + lo * DIAGONAL
+        } else {
+            (hi + lo) * STRAIGHT
+        }
+    }
+
+    /// The exact geodesic distance in step-cost units (for links of the current order).
+    #[inline]
+    pub fn d(&mut self, a: u32, b: u32) -> u32 {
+        self.lookup(a, b, usize::MAX)
+    }
+
+    /// The distance if a bounded search finds it, else `FAR` (for proposed links: a
+    /// move whose new link is that far is not worth making).
+    #[inline]
+    pub fn d_new(&mut self, a: u32, b: u32) -> u32 {
+        let limit = self.limit;
+        self.lookup(a, b, limit)
+    }
+
+    /// The distance from the box table when `b` is in `a`'s box, else from the memo or a
+    /// search ([`Metric::lookup_far`], kept out of line so that this stays small).
+    #[inline]
+    fn lookup(&mut self, a: u32, b: u32, limit: usize) -> u32 {
+        if a == b {
+            return 0;
+        }
+        match self.boxed(a, b) {
+            Some(t) if t != u8::MAX => t as u32,
+            _ => self.lookup_far(a, b, limit),
+        }
+    }
+
+    #[inline(never)]
+    fn lookup_far(&mut self, a: u32, b: u32, limit: usize) -> u32 {
+        let key = if a < b { (a, b) } else { (b, a) };
+        if let Some(&d) = self.memo.get(&key) {
+            return d;
+        }
+        if limit != usize::MAX && self.beyond.contains(&key) {
+            return FAR;
+        }
+        let (pa, pb) = (self.pos_of(a), self.pos_of(b));
+        match self.search.astar(self.board, pa, pb, limit, false) {
+            Some((d, _)) => {
+                self.memo.insert(key, d);
+                d
+            }
+            None => {
+                if limit != usize::MAX {
+                    self.beyond.insert(key);
+                }
+                FAR
+            }
+        }
+    }
+}
+
+/// A neighbour list on the stack (at most 48 entries, nearest first).
+pub(crate) struct Near {
+    buf: [(u32, u32); 64],
+    len: usize,
+}
+
+impl Near {
+    pub fn items(&self) -> &[(u32, u32)] {
+        &self.buf[..self.len]
+    }
+}

@@ -1,0 +1,305 @@
+//! 2-opt and Or-opt on the order of first visits, with neighbour lists.
+//!
+//! A cover walk is determined by the order in which it first enters the cells; between
+//! two consecutive first entries it walks a shortest path. So its length is the cost of
+//! an open travelling-salesman path over the cells under the geodesic metric, and the
+//! classic local search applies:
+//! - **2-opt** reverses a stretch of the order, replacing two links by two others;
+//! - **Or-opt** moves a chain of one to three cells, either way round, between two
+//!   other consecutive cells.
+//!
+//! The objective is `length + turn * turns`, where a turn is a change of heading at a
+//! cell between its incoming and outgoing link (a link longer than one step counts as a
+//! turn at both ends). Moves are judged by recomputing the objective over the few
+//! cells around the links they change, so any objective of that local form works.
+//!
+//! Every improving move must remove a *wasteful* link (anything longer than one
+//! straight step), so the search runs from a work list of wasteful links and tries only
+//! new links to cells in the neighbour lists (cells within a small geodesic radius,
+//! with their exact distances). Reversals and shifts are limited to a window of
+//! positions, which keeps each move cheap on large maps. Distances beyond the radius
+//! come from a bounded A* and are memoised; everything is deterministic (the memo is
+//! only looked up, never iterated).
+
+use crate::board::{DIAGONAL, STRAIGHT};
+use std::collections::VecDeque;
+
+mod metric;
+mod moves;
+mod search;
+#[cfg(test)]
+mod tests;
+
+pub(crate) use metric::Metric;
+
+const NONE: u32 = u32::MAX;
+/// A distance that no move can afford.
+const FAR: u32 = u32::MAX / 8;
+
+/// Tunables of the local search.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Params {
+    /// Neighbour-list radius in step-cost units.
+    pub radius: u32,
+    /// Longest stretch a move may reverse or shift, in positions.
+    pub window: usize,
+    /// Longest chain Or-opt moves.
+    pub max_chain: usize,
+    /// Cells a fallback distance search may settle.
+    pub search_limit: usize,
+    /// Cost of one turn (a change of heading between consecutive links) in step-cost
+    /// units; 0 optimises length alone.
+    pub turn: u32,
+    /// Also start moves from straight links with a turn at one end (slower, fewer turns).
+    pub turn_links: bool,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            radius: 3 * STRAIGHT,
+            window: 50_000,
+            max_chain: 3,
+            search_limit: 400,
+            turn: 0,
+            turn_links: false,
+        }
+    }
+}
+
+/// Improve an open order of cell ids (`seq[0]` is the start and stays first; with
+/// `closed`, the last element is the start again and stays last): a local descent, then
+/// `kicks` rounds of iterated local search (a random chain move near a wasteful link,
+/// descent, kept only if the objective did not get worse), from a fixed seed.
+pub(crate) fn improve(
+    m: &mut Metric<'_>,
+    seq: &mut [u32],
+    closed: bool,
+    params: &Params,
+    kicks: usize,
+) {
+    let n = seq.len();
+    if n < 3 {
+        return;
+    }
+    let mut at = vec![NONE; m.len()];
+    for (k, &c) in seq.iter().enumerate() {
+        if !(closed && k == n - 1) {
+            at[c as usize] = k as u32;
+        }
+    }
+    let last = if closed { n - 2 } else { n - 1 };
+    let mut t = Tour {
+        seq,
+        at,
+        last,
+        params: *params,
+        queue: VecDeque::new(),
+        queued: vec![false; m.len()],
+        turn_at: Vec::new(),
+    };
+    if params.turn > 0 {
+        t.turn_at = vec![false; m.len()];
+        for j in 1..n - 1 {
+            let c = t.seq[j];
+            t.turn_at[c as usize] = t.turn_here(m, j);
+        }
+    }
+    for k in 0..n - 1 {
+        if t.wasteful(m, k) {
+            let c = t.seq[k];
+            t.enqueue(c);
+        }
+    }
+    t.descend(m, None, 20 * n + 1000);
+    // a length-only order whose every link is one straight step is as short as any:
+    // no kick can shorten it (kept up to date from the kicks' changes)
+    let floor = (n as i64 - 1) * STRAIGHT as i64;
+    let mut length = if params.turn == 0 && kicks > 0 {
+        objective(m, t.seq, 0)
+    } else {
+        i64::MAX
+    };
+    let mut rng = 0x2545_F491_4F6C_DD1Du64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng
+    };
+    let mut undo: Vec<Move> = Vec::new();
+    for _ in 0..kicks {
+        if length <= floor {
+            break;
+        }
+        if next() % 3 == 0 {
+            // a run kick: the run of unit steps after a transition (with the one or two
+            // runs after it, at random), moved whole
+            let i = 1 + (next() as usize) % (last.max(2) - 1);
+            let runs = 1 + (next() as usize) % BLOCK_RUNS;
+            if let Some(mv) = t.run_kick(m, i, runs) {
+                length = length.saturating_add(t.kick(m, mv, &mut undo));
+            }
+            continue;
+        }
+        // a wasteful link near a random position
+        let mut i = 1 + (next() as usize) % (last.max(2) - 1);
+        let mut tries = 0;
+        while i + 1 < t.n() && !t.wasteful(m, i) && tries < 64 {
+            i += 1;
+            tries += 1;
+        }
+        if i + 1 >= t.n() || i == 0 {
+            continue;
+        }
+        let len = 1 + (next() as usize) % 8;
+        let (s, k) = if next() % 2 == 0 {
+            // chain after the link moved forward
+            let s = i + 1;
+            (s, s + len - 1 + 1 + (next() as usize) % 24)
+        } else {
+            // chain before the link moved backward
+            if i + 1 < len + 1 {
+                continue;
+            }
+            let s = i + 1 - len;
+            (s, s.saturating_sub(2 + (next() as usize) % 24))
+        };
+        let e = s + len - 1;
+        if s == 0 || e > last || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > params.window
+        {
+            continue;
+        }
+        let mv = Move::Chain {
+            s,
+            len,
+            k,
+            rev: next() % 2 == 0,
+        };
+        length = length.saturating_add(t.kick(m, mv, &mut undo));
+    }
+}
+
+/// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.
+const JUMP: u8 = 255;
+
+fn heading(m: &Metric<'_>, a: u32, b: u32, d: u32) -> u8 {
+    if d > DIAGONAL {
+        return JUMP;
+    }
+    let (ra, ca) = m.rc[a as usize];
+    let (rb, cb) = m.rc[b as usize];
+    match (rb - ra, cb - ca) {
+        (-1, 0) => 0,
+        (0, 1) => 1,
+        (1, 0) => 2,
+        (0, -1) => 3,
+        (-1, 1) => 4,
+        (1, 1) => 5,
+        (1, -1) => 6,
+        (-1, -1) => 7,
+        _ => JUMP,
+    }
+}
+
+/// `sum of links + turn * turns at interior cells` of a short run of cells. Existing
+/// links use exact distances; with `proposed`, links may be new and use bounded ones.
+fn local(m: &mut Metric<'_>, cells: &[u32], turn: u32, proposed: bool) -> i64 {
+    let mut cost = 0i64;
+    let mut prev_h: Option<u8> = None;
+    for w in cells.windows(2) {
+        let d = if proposed {
+            m.d_new(w[0], w[1])
+        } else {
+            m.d(w[0], w[1])
+        };
+        cost += d as i64;
+        if turn > 0 {
+            let h = heading(m, w[0], w[1], d);
+            if let Some(ph) = prev_h
+                && (ph == JUMP || h == JUMP || ph != h)
+            {
+                cost += turn as i64;
+            }
+            prev_h = Some(h);
+        }
+    }
+    cost
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Move {
+    /// Reverse positions `p..=q`.
+    Reverse(usize, usize),
+    /// Move the chain at `s..s+len` to after position `k`, reversed if `rev`.
+    Chain {
+        s: usize,
+        len: usize,
+        k: usize,
+        rev: bool,
+    },
+}
+
+struct Tour<'s> {
+    seq: &'s mut [u32],
+    at: Vec<u32>,
+    last: usize,
+    params: Params,
+    queue: VecDeque<u32>,
+    queued: Vec<bool>,
+    /// With a turn cost: whether the order turns at each cell (by id; kept up to date by
+    /// [`Tour::apply_tracked`]), so that moves are screened without headings.
+    turn_at: Vec<bool>,
+}
+
+/// Collects a few cells into a stack buffer.
+#[derive(Default)]
+struct Run {
+    buf: [u32; 16],
+    len: usize,
+}
+
+impl Run {
+    fn push(&mut self, c: u32) {
+        if self.len < self.buf.len() {
+            self.buf[self.len] = c;
+            self.len += 1;
+        }
+    }
+    fn cells(&self) -> &[u32] {
+        &self.buf[..self.len]
+    }
+}
+
+/// Move the chain `s..s+len` of `seq` to after position `k` (reversed if `rev`); returns
+/// the range of positions that changed.
+fn apply_chain(seq: &mut [u32], s: usize, len: usize, k: usize, rev: bool) -> (usize, usize) {
+    let e = s + len - 1;
+    if k > e {
+        seq[s..=k].rotate_left(len);
+        if rev {
+            seq[k + 1 - len..=k].reverse();
+        }
+        (s, k)
+    } else {
+        seq[k + 1..=e].rotate_right(len);
+        if rev {
+            seq[k + 1..k + 1 + len].reverse();
+        }
+        (k + 1, e)
+    }
+}
+
+/// Longest run a run kick moves (per run it takes).
+const MAX_RUN: usize = 48;
+
+/// Most runs a run kick moves together (one to this many, at random).
+const BLOCK_RUNS: usize = 3;
+
+/// Chains longer than this (moved by run kicks only) get [`Tour::delta_long`].
+const LONG_CHAIN: usize = 10;
+
+/// The objective of an order (length in step-cost units plus `turn` per turn).
+pub(crate) fn objective(m: &mut Metric<'_>, seq: &[u32], turn: u32) -> i64 {
+    local(m, seq, turn, false)
+}

@@ -1,0 +1,383 @@
+//! The moves on the order (2-opt reversals and Or-opt chain shifts): their exact
+//! changes of the objective, applying and undoing them, and the descent from a work
+//! list of wasteful links.
+
+use super::{JUMP, LONG_CHAIN, Metric, Move, NONE, Run, Tour, apply_chain, heading, local};
+use crate::board::STRAIGHT;
+
+impl Tour<'_> {
+    pub(super) fn n(&self) -> usize {
+        self.seq.len()
+    }
+
+    pub(super) fn enqueue(&mut self, c: u32) {
+        if !self.queued[c as usize] {
+            self.queued[c as usize] = true;
+            self.queue.push_back(c);
+        }
+    }
+
+    pub(super) fn clear_queue(&mut self) {
+        while let Some(c) = self.queue.pop_front() {
+            self.queued[c as usize] = false;
+        }
+    }
+
+    /// Apply improving moves from the work list until it is empty or `max_moves` were
+    /// made; returns the summed change of the objective (negative), logging the inverse
+    /// of every move into `undo` if given.
+    pub(super) fn descend(
+        &mut self,
+        m: &mut Metric<'_>,
+        mut undo: Option<&mut Vec<Move>>,
+        max_moves: usize,
+    ) -> i64 {
+        let mut total = 0i64;
+        let mut moves = 0usize;
+        let n = self.n();
+        while let Some(a) = self.queue.pop_front() {
+            self.queued[a as usize] = false;
+            let i = self.at[a as usize];
+            if i == NONE || i as usize + 1 >= n || !self.wasteful(m, i as usize) {
+                continue;
+            }
+            if let Some((mv, d)) = self.find(m, i as usize) {
+                total += d;
+                let touched = self.apply_tracked(m, mv);
+                if let Some(u) = undo.as_deref_mut() {
+                    u.push(self.inverse(mv));
+                }
+                for c in touched {
+                    self.enqueue(c);
+                }
+                moves += 1;
+                if moves >= max_moves {
+                    self.clear_queue();
+                    break;
+                }
+            }
+        }
+        total
+    }
+
+    /// The move that undoes `mv` (applied right after it).
+    pub(super) fn inverse(&self, mv: Move) -> Move {
+        match mv {
+            Move::Reverse(..) => mv,
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                if k > e {
+                    Move::Chain {
+                        s: k + 1 - len,
+                        len,
+                        k: s - 1,
+                        rev,
+                    }
+                } else {
+                    Move::Chain {
+                        s: k + 1,
+                        len,
+                        k: e,
+                        rev,
+                    }
+                }
+            }
+        }
+    }
+
+    /// True if the link after position `k` is not a single straight step, or (when
+    /// turns cost) the heading changes at one of its ends.
+    pub(super) fn wasteful(&self, m: &mut Metric<'_>, k: usize) -> bool {
+        let n = self.n();
+        if k + 1 >= n {
+            return false;
+        }
+        if m.d(self.seq[k], self.seq[k + 1]) > STRAIGHT {
+            return true;
+        }
+        if self.params.turn == 0 || !self.params.turn_links {
+            return false;
+        }
+        self.turns_at(m, k) || self.turns_at(m, k + 1)
+    }
+
+    /// Whether the order changes heading at position `j` (never at either end).
+    pub(super) fn turn_here(&self, m: &mut Metric<'_>, j: usize) -> bool {
+        if j == 0 || j + 1 >= self.n() {
+            return false;
+        }
+        let (a, b, c) = (self.seq[j - 1], self.seq[j], self.seq[j + 1]);
+        let (dab, dbc) = (m.d(a, b), m.d(b, c));
+        let (h1, h2) = (heading(m, a, b, dab), heading(m, b, c, dbc));
+        h1 == JUMP || h2 == JUMP || h1 != h2
+    }
+
+    /// [`Tour::turn_here`] from the kept flags where there are any.
+    #[inline]
+    pub(super) fn turns_at(&self, m: &mut Metric<'_>, j: usize) -> bool {
+        if self.turn_at.is_empty() {
+            self.turn_here(m, j)
+        } else {
+            j != 0 && j + 1 < self.n() && self.turn_at[self.seq[j] as usize]
+        }
+    }
+
+    /// [`Tour::apply`], keeping the turn flags of the cells whose links changed.
+    pub(super) fn apply_tracked(&mut self, m: &mut Metric<'_>, mv: Move) -> Vec<u32> {
+        let touched = self.apply(mv);
+        if !self.turn_at.is_empty() {
+            for &c in &touched {
+                if let Some(j) = self.pos(c) {
+                    self.turn_at[c as usize] = self.turn_here(m, j);
+                }
+            }
+        }
+        touched
+    }
+
+    /// The cells at positions `lo..=hi` (clipped) of the order as it would be after
+    /// `mv`, without applying it.
+    pub(super) fn after(&self, mv: Move, lo: usize, hi: usize) -> Run {
+        let mut r = Run::default();
+        let n = self.n();
+        for k in lo..=hi.min(n - 1) {
+            let src = match mv {
+                Move::Reverse(p, q) if k >= p && k <= q => p + q - k,
+                Move::Reverse(..) => k,
+                Move::Chain { s, len, k: at, rev } => {
+                    let e = s + len - 1;
+                    if at > e {
+                        // positions s..=at: the part after the chain moves left, chain at the end
+                        if k < s || k > at {
+                            k
+                        } else if k + len <= at {
+                            k + len
+                        } else {
+                            let off = k - (at + 1 - len);
+                            if rev { e - off } else { s + off }
+                        }
+                    } else if k <= at || k > e {
+                        k
+                    } else if k <= at + len {
+                        let off = k - (at + 1);
+                        if rev { e - off } else { s + off }
+                    } else {
+                        k - len
+                    }
+                }
+            };
+            r.push(self.seq[src]);
+        }
+        r
+    }
+
+    pub(super) fn before(&self, lo: usize, hi: usize) -> Run {
+        let mut r = Run::default();
+        for k in lo..=hi.min(self.n() - 1) {
+            r.push(self.seq[k]);
+        }
+        r
+    }
+
+    /// The change of the summed link lengths alone (turns ignored) for a move.
+    pub(super) fn link_delta(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
+        let n = self.n();
+        let l = |m: &mut Metric<'_>, a: usize, b: usize, new: bool| -> i64 {
+            if b >= n {
+                0
+            } else if new {
+                m.d_new(self.seq[a], self.seq[b]) as i64
+            } else {
+                m.d(self.seq[a], self.seq[b]) as i64
+            }
+        };
+        let (old, new) = match mv {
+            Move::Reverse(p, q) => (
+                [(p - 1, p), (q, q + 1), (0, n)],
+                [(p - 1, q), (p, q + 1), (0, n)],
+            ),
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let (x, y) = if rev { (e, s) } else { (s, e) };
+                (
+                    [(s - 1, s), (e, e + 1), (k, k + 1)],
+                    [(s - 1, e + 1), (k, x), (y, k + 1)],
+                )
+            }
+        };
+        let old: i64 = old.iter().map(|&(a, b)| l(m, a, b, false)).sum();
+        // new links from the table where it has them, else their lower bounds first: a
+        // move those already rule out needs no distance search
+        let mut floor = -old;
+        let mut exact = true;
+        for &(a, b) in &new {
+            if b < n {
+                let (d, known) = m.table_or_lower(self.seq[a], self.seq[b]);
+                floor += d as i64;
+                exact &= known;
+            }
+        }
+        if exact || floor >= bound {
+            return floor;
+        }
+        new.iter().map(|&(a, b)| l(m, a, b, true)).sum::<i64>() - old
+    }
+
+    /// `objective after - objective before` for a move.
+    pub(super) fn delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let n = self.n();
+        let turn = self.params.turn;
+        let eval = |m: &mut Metric<'_>, lo: usize, hi: usize| -> i64 {
+            let before = self.before(lo, hi);
+            let after = self.after(mv, lo, hi);
+            local(m, after.cells(), turn, true) - local(m, before.cells(), turn, false)
+        };
+        match mv {
+            Move::Reverse(p, q) => {
+                if q <= p + 3 || q - p + 5 <= 16 {
+                    eval(m, p.saturating_sub(2), (q + 2).min(n - 1))
+                } else {
+                    eval(m, p.saturating_sub(2), p + 1) + eval(m, q - 1, (q + 2).min(n - 1))
+                }
+            }
+            Move::Chain { len, .. } if len > LONG_CHAIN => self.delta_long(m, mv),
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let lo = s.min(k + 1).saturating_sub(2);
+                let hi = (e.max(k + 1) + 2).min(n - 1);
+                if hi - lo < 16 {
+                    return eval(m, lo, hi);
+                }
+                // far apart: the removal and the insertion separately
+                let mut rb = Run::default();
+                let mut ra = Run::default();
+                for j in s.saturating_sub(2)..=(e + 2).min(n - 1) {
+                    rb.push(self.seq[j]);
+                    if j < s || j > e {
+                        ra.push(self.seq[j]);
+                    }
+                }
+                let mut ib = Run::default();
+                let mut ia = Run::default();
+                for j in k.saturating_sub(1)..=(k + 2).min(n - 1) {
+                    ib.push(self.seq[j]);
+                    ia.push(self.seq[j]);
+                    if j == k {
+                        for o in 0..len {
+                            ia.push(self.seq[if rev { e - o } else { s + o }]);
+                        }
+                    }
+                }
+                local(m, ra.cells(), turn, true) - local(m, rb.cells(), turn, false)
+                    + local(m, ia.cells(), turn, true)
+                    - local(m, ib.cells(), turn, false)
+            }
+        }
+    }
+
+    /// The turns now at the cells whose turn can change under `mv` (the ends of the
+    /// links it replaces; inside a reversed stretch every turn stays).
+    pub(super) fn turns_at_changed(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let mut at = [usize::MAX; 6];
+        match mv {
+            Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
+            Move::Chain { s, len, k, .. } => {
+                let e = s + len - 1;
+                at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
+            }
+        }
+        at.sort_unstable();
+        let n = self.n();
+        let mut count = 0;
+        let mut last = usize::MAX;
+        for &j in &at {
+            if j == last || j == 0 || j >= n - 1 {
+                continue;
+            }
+            last = j;
+            if self.turns_at(m, j) {
+                count += 1;
+            }
+        }
+        count
+    }
+
+    /// [`Tour::delta`] for a chain longer than [`LONG_CHAIN`] (kicks only): the removal
+    /// and the insertion as three windows of four cells when they are apart, else the
+    /// whole stretch between them.
+    pub(super) fn delta_long(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
+        let Move::Chain { s, len, k, rev } = mv else {
+            return 0;
+        };
+        let n = self.n();
+        let turn = self.params.turn;
+        let e = s + len - 1;
+        let at = |j: isize| -> Option<u32> {
+            (j >= 0 && (j as usize) < n).then(|| self.seq[j as usize])
+        };
+        let run = |js: &[isize]| -> Vec<u32> { js.iter().filter_map(|&j| at(j)).collect() };
+        let (si, ei, ki) = (s as isize, e as isize, k as isize);
+        let apart = ki >= ei + 4 || ki + 5 <= si;
+        if apart {
+            // only the links at s-1, e, k and the turns at s-1, s, e, e+1, k, k+1 change
+            // (into links at s-1, k, the chain's far end, and turns at s-1, e+1, k, the
+            // chain's two ends, k+1): each window of four holds one changed link with the
+            // turns at its ends, and the chain's inner links and turns stay (a reversal
+            // keeps every turn, since a turn is a change of heading either way round)
+            let (x0, x1, y1, y0) = if rev {
+                (ei, ei - 1, si + 1, si)
+            } else {
+                (si, si + 1, ei - 1, ei)
+            };
+            let before = local(m, &run(&[si - 2, si - 1, si, si + 1]), turn, false)
+                + local(m, &run(&[ei - 1, ei, ei + 1, ei + 2]), turn, false)
+                + local(m, &run(&[ki - 1, ki, ki + 1, ki + 2]), turn, false);
+            let after = local(m, &run(&[si - 2, si - 1, ei + 1, ei + 2]), turn, true)
+                + local(m, &run(&[ki - 1, ki, x0, x1]), turn, true)
+                + local(m, &run(&[y1, y0, ki + 1, ki + 2]), turn, true);
+            return after - before;
+        }
+        let lo = s.min(k + 1).saturating_sub(2);
+        let hi = (e.max(k + 1) + 2).min(n - 1);
+        let before = &self.seq[lo..=hi];
+        let mut moved = before.to_vec();
+        apply_chain(&mut moved, s - lo, len, k - lo, rev);
+        local(m, &moved, turn, true) - local(m, before, turn, false)
+    }
+
+    /// Apply a move; returns the cells whose links changed.
+    pub(super) fn apply(&mut self, mv: Move) -> Vec<u32> {
+        let n = self.n();
+        let closed = self.last + 1 < n;
+        let pick = |seq: &[u32], ks: &[usize]| -> Vec<u32> {
+            ks.iter().filter(|&&k| k < n).map(|&k| seq[k]).collect()
+        };
+        match mv {
+            Move::Reverse(p, q) => {
+                let mut t = pick(self.seq, &[p.saturating_sub(1), p, q, q + 1]);
+                self.seq[p..=q].reverse();
+                for k in p..=q {
+                    self.at[self.seq[k] as usize] = k as u32;
+                }
+                t.extend(pick(self.seq, &[p, q]));
+                t
+            }
+            Move::Chain { s, len, k, rev } => {
+                let e = s + len - 1;
+                let t = pick(self.seq, &[s - 1, s, e, e + 1, k, k + 1]);
+                let (lo, hi) = apply_chain(self.seq, s, len, k, rev);
+                for j in lo..=hi {
+                    if !(closed && j == n - 1) {
+                        self.at[self.seq[j] as usize] = j as u32;
+                    }
+                }
+                t
+            }
+        }
+    }
+
+    pub(super) fn pos(&self, c: u32) -> Option<usize> {
+        let j = self.at[c as usize];
+        (j != NONE).then_some(j as usize)
+    }
+}

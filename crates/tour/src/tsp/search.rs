@@ -1,0 +1,231 @@
+//! Finding an improving move for a wasteful link (2-opt and Or-opt through the
+//! neighbour lists) and the kicks of the iterated local search.
+
+use super::{MAX_RUN, Metric, Move, Tour};
+use crate::board::DIAGONAL;
+
+impl Tour<'_> {
+    /// One round of iterated local search: make `mv` (whatever it costs), descend, and
+    /// undo both unless the objective did not get worse; returns the change kept (0 when
+    /// undone). `undo` is scratch space.
+    pub(super) fn kick(&mut self, m: &mut Metric<'_>, mv: Move, undo: &mut Vec<Move>) -> i64 {
+        undo.clear();
+        let mut total = self.delta(m, mv);
+        let touched = self.apply_tracked(m, mv);
+        undo.push(self.inverse(mv));
+        for c in touched {
+            self.enqueue(c);
+        }
+        total += self.descend(m, Some(undo), 200);
+        if total > 0 {
+            while let Some(u) = undo.pop() {
+                self.apply_tracked(m, u);
+            }
+            self.clear_queue();
+            return 0;
+        }
+        total
+    }
+
+    /// The best place (even if worse) for the run of unit steps that follows the first
+    /// transition (a link longer than a diagonal step) at or after position `i`, taken
+    /// with the `runs - 1` runs after it (at most `MAX_RUN * runs` cells): next to a
+    /// neighbour of either end of the block, either way round. `None` if there is none.
+    pub(super) fn run_kick(&self, m: &mut Metric<'_>, i: usize, runs: usize) -> Option<Move> {
+        let last = self.last;
+        let mut i = i;
+        let mut tries = 0;
+        while i < last && m.d(self.seq[i], self.seq[i + 1]) <= DIAGONAL {
+            i += 1;
+            tries += 1;
+            if tries > 64 {
+                return None;
+            }
+        }
+        let s = i + 1;
+        if s > last {
+            return None;
+        }
+        let mut e = s;
+        let mut more = runs;
+        loop {
+            while e < last
+                && e + 1 - s < MAX_RUN * runs
+                && m.d(self.seq[e], self.seq[e + 1]) <= DIAGONAL
+            {
+                e += 1;
+            }
+            if more <= 1 || e >= last || e + 1 - s >= MAX_RUN * runs {
+                break;
+            }
+            more -= 1;
+            e += 1;
+        }
+        let len = e + 1 - s;
+        if len < 2 {
+            return None;
+        }
+        let w = self.params.window;
+        let mut best: Option<(i64, Move)> = None;
+        for end in [self.seq[s], self.seq[e]] {
+            let near = m.adjacent(end);
+            for &(c, _) in near.items() {
+                let Some(j) = self.pos(c) else { continue };
+                for k in [j, j.wrapping_sub(1)] {
+                    if k >= self.n() || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > w {
+                        continue;
+                    }
+                    for rev in [false, true] {
+                        let mv = Move::Chain { s, len, k, rev };
+                        let d = self.delta(m, mv);
+                        if best.is_none_or(|(b, _)| d < b) {
+                            best = Some((d, mv));
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|(_, mv)| mv)
+    }
+
+    /// An improving move that removes the wasteful link after position `i`.
+    pub(super) fn find(&mut self, m: &mut Metric<'_>, i: usize) -> Option<(Move, i64)> {
+        let w = self.params.window;
+        let last = self.last;
+        let (a, b) = (self.seq[i], self.seq[i + 1]);
+        let e = m.d(a, b);
+        let na = m.neighbours(a);
+        let nb = m.neighbours(b);
+        let (na, nb) = (na.items(), nb.items());
+        // a move changes turns at six cells at most: skip it unless its links alone come
+        // within that much of an improvement
+        let slack = 6 * self.params.turn as i64;
+        let turn = self.params.turn as i64;
+        let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
+            let ld = t.link_delta(m, mv, slack);
+            if ld >= slack {
+                return None;
+            }
+            // turns can only change at the ends of the changed links: the move cannot
+            // improve by more than the turns there now
+            if turn > 0 && ld - turn * t.turns_at_changed(m, mv) >= 0 {
+                return None;
+            }
+            let d = if slack == 0 { ld } else { t.delta(m, mv) };
+            (d < 0).then_some(d)
+        };
+        // 2-opt: new link (a, c)
+        for &(c, dac) in na {
+            if dac >= e + self.params.turn * 2 {
+                break;
+            }
+            let Some(j) = self.pos(c) else { continue };
+            if j > i + 1 && j <= last && j - i <= w {
+                let mv = Move::Reverse(i + 1, j);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            } else if j < i && i - j <= w {
+                let mv = Move::Reverse(j + 1, i);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            }
+        }
+        // 2-opt: new link (c, b)
+        for &(c, dbc) in nb {
+            if dbc >= e + self.params.turn * 2 {
+                break;
+            }
+            let Some(j) = self.pos(c) else { continue };
+            if j > i + 2 && j <= last + 1 && j - i <= w {
+                let mv = Move::Reverse(i + 1, j - 1);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            } else if j < i && j >= 1 && i - j <= w {
+                let mv = Move::Reverse(j, i);
+                if let Some(d) = try_move(self, m, mv) {
+                    return Some((mv, d));
+                }
+            }
+        }
+        // Or-opt: a chain next to the link moved next to a neighbour of its ends
+        for len in 1..=self.params.max_chain {
+            let mut starts = Vec::with_capacity(2);
+            if i + 1 > len {
+                starts.push(i + 1 - len);
+            }
+            if i + len <= last {
+                starts.push(i + 1);
+            }
+            for s in starts {
+                let e = s + len - 1;
+                if s == 0 || e > last {
+                    continue;
+                }
+                let (x, y) = (self.seq[s], self.seq[e]);
+                let (ax, ay) = (m.adjacent(x), m.adjacent(y));
+                let mut cands = [0u32; 16];
+                let mut nc = 0;
+                for &(c, _) in ax.items().iter().chain(ay.items()) {
+                    cands[nc] = c;
+                    nc += 1;
+                }
+                let cands = &mut cands[..nc];
+                cands.sort_unstable();
+                let mut kept = 0;
+                for j in 0..cands.len() {
+                    if j == 0 || cands[j] != cands[kept - 1] {
+                        cands[kept] = cands[j];
+                        kept += 1;
+                    }
+                }
+                for &c in &cands[..kept] {
+                    let Some(j) = self.pos(c) else { continue };
+                    for k in [j, j.wrapping_sub(1)] {
+                        if k >= self.n() || (k + 1 >= s && k <= e) || k.abs_diff(s) > w || k > last
+                        {
+                            continue;
+                        }
+                        for rev in [false, true] {
+                            let mv = Move::Chain { s, len, k, rev };
+                            if let Some(d) = try_move(self, m, mv) {
+                                return Some((mv, d));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Or-opt: a chain near a or b moved into the link
+        let close = |l: &[(u32, u32)]| {
+            l.iter()
+                .take_while(|&&(_, d)| d <= DIAGONAL)
+                .map(|&(c, _)| c)
+                .collect::<Vec<u32>>()
+        };
+        let (ca, cb) = (close(na), close(nb));
+        for c in ca
+            .iter()
+            .copied()
+            .chain(cb.iter().copied().filter(|c| !ca.contains(c)))
+        {
+            let Some(j) = self.pos(c) else { continue };
+            for len in 1..=self.params.max_chain {
+                for s in [j, (j + 1).saturating_sub(len)] {
+                    let e = s + len - 1;
+                    if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
+                        for rev in [false, true] {
+                            let mv = Move::Chain { s, len, k: i, rev };
+                            if let Some(d) = try_move(self, m, mv) {
+                                return Some((mv, d));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+}
