@@ -38,8 +38,6 @@ mod board;
 mod budget;
 mod greedy;
 mod sweep;
-#[cfg(test)]
-mod tests;
 mod tree;
 mod tsp;
 mod walks;
@@ -416,3 +414,6 @@ pub fn score(cells: &[Cell]) -> (f64, usize) {
 fn gcd(a: i64, b: i64) -> i64 {
     if b == 0 { a } else { gcd(b, a % b) }
 }
+
+#[cfg(test)]
+mod tests;

@@ -17,8 +17,6 @@
 use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 
 mod rooms;
-#[cfg(test)]
-mod tests;
 
 pub(crate) use rooms::Rooms;
 
@@ -354,3 +352,6 @@ fn splits(board: &Board, open_cells: &[bool], q: usize, from: usize) -> bool {
     }
     runs >= 2
 }
+
+#[cfg(test)]
+mod tests;

@@ -27,8 +27,6 @@ use std::collections::VecDeque;
 mod metric;
 mod moves;
 mod search;
-#[cfg(test)]
-mod tests;
 
 pub(crate) use metric::Metric;
 
@@ -303,3 +301,6 @@ const LONG_CHAIN: usize = 10;
 pub(crate) fn objective(m: &mut Metric<'_>, seq: &[u32], turn: u32) -> i64 {
     local(m, seq, turn, false)
 }
+
+#[cfg(test)]
+mod tests;
