@@ -4,11 +4,13 @@
 //! Sizes are counted in bytes, never timed, so they are the same on every machine: random
 //! maps with 20 % obstacles (`boustro::generate::random`, seed 1, as in
 //! docs/performance.md) planned from the largest component by `paper` and `best` (default
-//! effort), and the shared `maze512-32-9` when present. The screenshots are taken with
+//! effort), and the shared `maze512-32-9` when present; team pages (`--robots K`) of
+//! the 512x512 random map with 4 and 16 robots. The screenshots are taken with
 //! headless Chromium (`chromium` on the PATH) from pages the release binary writes.
 
 use anyhow::{Context, Result, bail};
-use boustro::output::{HtmlOptions, plan_html};
+use boustro::output::{HtmlOptions, plan_html, team_html};
+use boustro::team::{TeamOptions, plan_team, spread_starts};
 use boustro::{PlanOptions, generate};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -60,6 +62,42 @@ pub fn sizes(root: &Path, keep: Option<&Path>) -> Result<String> {
                     .collect();
                 std::fs::write(dir.join(file), &page)?;
             }
+        }
+    }
+    out.push('\n');
+    out.push_str(&team_sizes(keep)?);
+    Ok(out)
+}
+
+/// The Markdown table of team page sizes: the 512x512 random map (20 %, seed 1) with 4
+/// and 16 robots from spread starts, default options; the pages also written to `keep`.
+pub fn team_sizes(keep: Option<&Path>) -> Result<String> {
+    let grid = generate::random(512, 512, 0.2, 1);
+    let mut out = String::from(
+        "| map | robots | free cells | makespan (steps) | steps of all robots | page | bytes a step |\n|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for k in [4, 16] {
+        let opts = TeamOptions::default();
+        let starts = spread_starts(&grid, k, opts.plan.connectivity)?;
+        let team = plan_team(&grid, &starts, &opts)?;
+        let page = team_html(&grid, &team, &HtmlOptions::default());
+        let steps: Vec<usize> = team
+            .robots
+            .iter()
+            .map(|p| p.path.cells.len().saturating_sub(1))
+            .collect();
+        let all: usize = steps.iter().sum();
+        let _ = writeln!(
+            out,
+            "| random 512x512, 20 % | {k} | {} | {} | {all} | {} | {:.2} |",
+            grid.free_count(),
+            steps.iter().max().unwrap_or(&0),
+            size(page.len()),
+            page.len() as f64 / all.max(1) as f64
+        );
+        eprintln!("random 512x512, {k} robots: {} bytes", page.len());
+        if let Some(dir) = keep {
+            std::fs::write(dir.join(format!("random-512x512-team-{k}.html")), &page)?;
         }
     }
     Ok(out)

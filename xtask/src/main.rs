@@ -60,8 +60,8 @@ enum Command {
     /// minutes; not in CI.
     Teams,
     /// Print the size of the interactive HTML page (`--html`, `boustro view`) of plans on
-    /// 512x512 and 2000x2000 random maps (bytes, not timed: about a minute, for the
-    /// 2000x2000 plans), for docs/html.md; with --screenshots, also write
+    /// 512x512 and 2000x2000 random maps and of team plans on 512x512 (bytes, not timed:
+    /// about a minute, for the 2000x2000 plans), for docs/html.md; with --screenshots, also write
     /// docs/figures/html-h3.png (and html-turtlebot3.png with the shared maps) with
     /// headless Chromium. Not in CI.
     Html {
@@ -71,6 +71,9 @@ enum Command {
         /// Only take the screenshots.
         #[arg(long)]
         no_sizes: bool,
+        /// Only the team pages' sizes (512x512 with 4 and 16 robots; under a minute).
+        #[arg(long)]
+        teams_only: bool,
         /// Also write the measured pages into this folder (to try them in a browser).
         #[arg(long, value_name = "DIR")]
         keep: Option<std::path::PathBuf>,
@@ -180,12 +183,15 @@ fn run(cli: Cli) -> Result<()> {
         Command::Html {
             screenshots,
             no_sizes,
+            teams_only,
             keep,
         } => {
             if screenshots || no_sizes {
                 html::screenshots(&root)?;
             }
-            if !no_sizes {
+            if teams_only {
+                print!("{}", html::team_sizes(keep.as_deref())?);
+            } else if !no_sizes {
                 print!("{}", html::sizes(&root, keep.as_deref())?);
             }
         }

@@ -513,7 +513,15 @@ fn document(
          cargo xtask teams                                     # this document and its pictures\n\
          boustro plan maps/h3.map --robots 4 --json team.json --svg team.svg\n\
          boustro plan map.yaml --tool-size 0.3 --robots 2 --start-pose 1,1 --start-pose=-2,0.5 --csv path.csv   # path-0.csv, path-1.csv\n\
-         ```"
+         boustro plan maps/h3.map --robots 4 --html team.html    # the interactive page: every robot in its colour\n\
+         boustro view team.json -o team.html                   # the same page from the team JSON\n\
+         ```\n\n\
+         The page (docs/html.md) plays all robots together, one step a tick at unit speed as the \
+         vertex conflicts above are counted, so its scrubber runs to the makespan in steps; each \
+         walk is drawn in its robot's colour over its tinted area (borders from 4 pixels a cell), \
+         the metrics panel gives the makespan, its bound, the total and a line per robot, and \
+         hovering a cell names the robot whose area it is and the steps at which each robot \
+         visits it."
     );
     d
 }
