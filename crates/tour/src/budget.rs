@@ -78,15 +78,19 @@ pub(crate) fn fast(
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
 /// [`QUICK_FEW_KICKS`] a cell, and above it a descent with short moves first and
-/// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, a
-/// low-turn descent from that order (turn cost [`DEFAULT_TURN`]) that gives [`crate::choose`]
-/// a walk with fewer turns to prefer when it is nearly as short. One neighbour table
-/// serves both.
+/// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, low-turn
+/// descents from that order that give [`crate::choose`] a walk with fewer turns to
+/// prefer when it is nearly as short: with a `reference` to beat and turn weight 0,
+/// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], stopping at the first walk with
+/// fewer turns than the reference's (none if the shortest has them already, or more
+/// than [`HOPELESS_TURNS`] times as many); otherwise [`DEFAULT_TURN`] alone. One
+/// neighbour table serves them all.
 pub(crate) fn quick(
     board: &Board,
     s: usize,
     opts: &TourOptions,
     hint: Option<Vec<usize>>,
+    reference: Option<Reference>,
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {
@@ -159,17 +163,48 @@ pub(crate) fn quick(
         (n as f64 * QUICK_LARGE_KICKS) as usize
     };
     tsp::improve(&mut m, &mut ids, closed, &base, kicks);
-    walks.push(walk_of(board, &m, &ids, s, opts, search, false));
-    if small {
+    let shortest = walk_of(board, &m, &ids, s, opts, search, false);
+    // with the 5 % rule (turn weight 0) and the reference's turns to beat: the low-turn
+    // descents go only as far as the first walk that beats them (any later one is
+    // longer), and not at all when no descent could (more than twice its turns)
+    let to_beat = reference
+        .filter(|_| opts.turn_weight == 0.0)
+        .map(|r| r.turns);
+    let turns = score(&shortest).1;
+    let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
+    let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
+    walks.push(shortest);
+    if !small || beaten(turns) || hopeless {
+        return;
+    }
+    let descents: &[u32] = if to_beat.is_some() {
+        &[MID_TURN, DEFAULT_TURN]
+    } else {
+        &[DEFAULT_TURN]
+    };
+    for &turn in descents {
         let low = tsp::Params {
-            turn: DEFAULT_TURN,
+            turn,
             turn_links: true,
             ..base
         };
         tsp::improve(&mut m, &mut ids, closed, &low, 0);
-        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
+        let w = walk_of(board, &m, &ids, s, opts, search, false);
+        let done = beaten(score(&w).1);
+        walks.push(w);
+        if done {
+            return;
+        }
     }
 }
+
+/// Turn cost (step-cost units) of [`quick`]'s first low-turn descent when there are
+/// turns to beat: often enough to beat them, and shorter than [`DEFAULT_TURN`]'s walk.
+const MID_TURN: u32 = 8;
+
+/// [`quick`] tries no low-turn descent when the shortest walk has more than this many
+/// times the turns to beat (a descent removes about a fifth of the turns).
+const HOPELESS_TURNS: usize = 2;
 
 /// Reachable cells up to which [`quick`] kicks and adds the low-turn descent.
 const QUICK_KICKS_UPTO: usize = 20_000;

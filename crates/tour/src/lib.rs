@@ -287,7 +287,7 @@ pub fn candidates(
     let hint = cover.hint.map(|h| hint_walk(board, h, s));
     match tier {
         Tier::Fast => budget::fast(board, s, opts, hint, &mut search, &mut walks),
-        Tier::Quick => budget::quick(board, s, opts, hint, &mut search, &mut walks),
+        Tier::Quick => budget::quick(board, s, opts, hint, reference, &mut search, &mut walks),
         Tier::Full => budget::thorough(
             grid,
             cover,
