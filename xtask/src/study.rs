@@ -109,7 +109,11 @@ pub fn candidate_walks(name: &str, root: &Path) -> Result<String> {
     let opts = PlanOptions::default();
     let paper = boustro::plan(&grid, s, "paper", &opts)?.path.cells;
     let (length, turns) = score(&paper);
-    let reference = Reference { length, turns };
+    let reference = Reference {
+        length,
+        turns,
+        walk: &[],
+    };
     let reach = boustro::grid::components::reachable(&grid, s);
     let lb = reach
         .iter()

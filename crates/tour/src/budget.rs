@@ -3,7 +3,7 @@
 //! time).
 
 use crate::board::{Board, Search};
-use crate::walks::{expand, finish, first_visits, order_of, transposed, walk_of};
+use crate::walks::{expand, finish, first_visits, hint_walk, order_of, transposed, walk_of};
 use crate::{Coverage, Effort, Reference, TourOptions, greedy, score, sweep, tsp};
 use boustro_grid::{Cell, Grid};
 
@@ -83,14 +83,16 @@ pub(crate) fn fast(
 /// prefer when it is nearly as short: with a `reference` to beat and turn weight 0,
 /// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], stopping at the first walk with
 /// fewer turns than the reference's (none if the shortest has them already, or more
-/// than [`HOPELESS_TURNS`] times as many); otherwise [`DEFAULT_TURN`] alone. One
-/// neighbour table serves them all.
+/// than [`HOPELESS_TURNS`] times as many), and if none does, the reference's own order
+/// descended at turn cost [`REF_TURN`] (when the reference is within [`REF_REACH`] of
+/// the shortest); without a reference, [`DEFAULT_TURN`] alone. One neighbour table
+/// serves them all.
 pub(crate) fn quick(
     board: &Board,
     s: usize,
     opts: &TourOptions,
     hint: Option<Vec<usize>>,
-    reference: Option<Reference>,
+    reference: Option<Reference<'_>>,
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {
@@ -170,11 +172,11 @@ pub(crate) fn quick(
     let to_beat = reference
         .filter(|_| opts.turn_weight == 0.0)
         .map(|r| r.turns);
-    let turns = score(&shortest).1;
+    let (length, turns) = score(&shortest);
     let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
     let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
     walks.push(shortest);
-    if !small || beaten(turns) || hopeless {
+    if !small || beaten(turns) {
         return;
     }
     let descents: &[u32] = if to_beat.is_some() {
@@ -182,25 +184,52 @@ pub(crate) fn quick(
     } else {
         &[DEFAULT_TURN]
     };
-    for &turn in descents {
-        let low = tsp::Params {
-            turn,
-            turn_links: true,
-            ..base
-        };
-        tsp::improve(&mut m, &mut ids, closed, &low, 0);
-        let w = walk_of(board, &m, &ids, s, opts, search, false);
-        let done = beaten(score(&w).1);
-        walks.push(w);
-        if done {
-            return;
+    if !hopeless {
+        for &turn in descents {
+            let low = tsp::Params {
+                turn,
+                turn_links: true,
+                ..base
+            };
+            tsp::improve(&mut m, &mut ids, closed, &low, 0);
+            let w = walk_of(board, &m, &ids, s, opts, search, false);
+            let done = beaten(score(&w).1);
+            walks.push(w);
+            if done {
+                return;
+            }
         }
     }
+    // still none: the reference's own order, its waste removed at a turn cost that keeps
+    // its few turns, when it is near enough to the shortest for that to come within
+    // the 5 % rule
+    let Some(r) = reference
+        .filter(|r| to_beat.is_some() && !r.walk.is_empty() && r.length <= REF_REACH * length)
+    else {
+        return;
+    };
+    let mut rids = order_of(board, &m, &hint_walk(board, r.walk, s), opts, false);
+    let keep = tsp::Params {
+        turn: REF_TURN,
+        turn_links: true,
+        ..base
+    };
+    tsp::improve(&mut m, &mut rids, closed, &keep, 0);
+    walks.push(walk_of(board, &m, &rids, s, opts, search, false));
 }
 
 /// Turn cost (step-cost units) of [`quick`]'s first low-turn descent when there are
 /// turns to beat: often enough to beat them, and shorter than [`DEFAULT_TURN`]'s walk.
 const MID_TURN: u32 = 8;
+
+/// Turn cost (step-cost units) of [`quick`]'s descent from the reference's order: high
+/// enough that it keeps the reference's few turns while it removes its waste.
+const REF_TURN: u32 = 30;
+
+/// [`quick`] descends the reference's order only when the reference is at most this many
+/// times the shortest walk's length (a descent that keeps its turns shortens it by a few
+/// per cent, so a longer one cannot come within [`crate::choose`]'s 5 % rule).
+const REF_REACH: f64 = 1.15;
 
 /// [`quick`] tries no low-turn descent when the shortest walk has more than this many
 /// times the turns to beat (a descent removes about a fifth of the turns).
@@ -301,7 +330,7 @@ pub(crate) fn thorough(
     opts: &TourOptions,
     board: &Board,
     hint: Option<Vec<usize>>,
-    reference: Option<Reference>,
+    reference: Option<Reference<'_>>,
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {

@@ -227,11 +227,14 @@ impl<'a> Coverage<'a> {
 /// A walk to compare with: candidates longer than it are not chosen, and the engine
 /// looks for walks with fewer turns than it (Boustro's facade passes the paper's plan).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Reference {
+pub struct Reference<'a> {
     /// Its length in cell lengths.
     pub length: f64,
     /// Its turns, as [`score`] counts them.
     pub turns: usize,
+    /// The walk itself (may be empty): the engine also improves it for length while
+    /// keeping its turns few, for a walk with fewer turns where its own have too many.
+    pub walk: &'a [Cell],
 }
 
 /// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
@@ -268,7 +271,7 @@ pub fn candidates(
     cover: &Coverage<'_>,
     start: Cell,
     opts: &TourOptions,
-    reference: Option<Reference>,
+    reference: Option<Reference<'_>>,
 ) -> Vec<Vec<Cell>> {
     let opts = &normalised(opts, start);
     let targets = cover.targets;
@@ -319,7 +322,7 @@ pub fn candidates(
 /// ```
 pub fn choose(
     candidates: Vec<Vec<Cell>>,
-    reference: Option<Reference>,
+    reference: Option<Reference<'_>>,
     turn_weight: f64,
 ) -> Vec<Cell> {
     let (paper_len, paper_turns) = reference.map_or((f64::INFINITY, 0), |r| (r.length, r.turns));

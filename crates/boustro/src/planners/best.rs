@@ -97,6 +97,10 @@ impl Best {
             hint,
         };
         let mut walks = candidates(grid, &cover, start, &tour, Some(reference));
+        let reference = Reference {
+            walk: &[],
+            ..reference
+        };
         walks.push(paper_path.cells);
         let cells = choose(walks, Some(reference), opts.turn_weight);
         let sequence_time = t1.elapsed() + paper_time;
@@ -138,9 +142,13 @@ fn tour_options(opts: &PlanOptions) -> TourOptions {
 }
 
 /// The paper's walk as the engine's reference.
-fn reference_of(cells: &[Cell]) -> Reference {
+fn reference_of(cells: &[Cell]) -> Reference<'_> {
     let (length, turns) = score(cells);
-    Reference { length, turns }
+    Reference {
+        length,
+        turns,
+        walk: cells,
+    }
 }
 
 /// The walk as a [`CoveragePath`]: each maximal run of steps into new cells to cover is
