@@ -64,6 +64,29 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
         );
     }
     let _ = writeln!(s, r#"<g transform="translate(0,{top:.1})">"#);
+    svg_cells(&mut s, grid, plan, px);
+    if px >= 8.0 {
+        svg_grid_lines(&mut s, grid, px, w);
+    }
+    svg_legs(&mut s, plan, px);
+    if opts.labels && px >= 10.0 {
+        svg_labels(&mut s, plan, px);
+    }
+    svg_ends(&mut s, plan, px);
+    let _ = writeln!(s, "</g>");
+    svg_legend(&mut s, plan, top + rows * px + 18.0);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The centre of a cell in pixels.
+fn centre(c: Cell, px: f64) -> (f64, f64) {
+    ((c.col as f64 + 0.5) * px, (c.row as f64 + 0.5) * px)
+}
+
+/// The map: segments as coloured bars (unreachable ones pale), obstacles grey, then the
+/// zones' cells.
+fn svg_cells(s: &mut String, grid: &Grid, plan: &Plan, px: f64) {
     // segments as coloured bars
     for seg in plan.segments.iter() {
         let unreachable = plan.unreachable_segments.binary_search(&seg.id).is_ok();
@@ -118,27 +141,33 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
             px
         );
     }
-    // grid lines for small maps
-    if px >= 8.0 {
-        let _ = write!(s, r##"<g stroke="#ffffff" stroke-width="0.6">"##);
-        for r in 0..=grid.rows() {
-            let _ = write!(
-                s,
-                r#"<line x1="0" y1="{0:.2}" x2="{w:.2}" y2="{0:.2}"/>"#,
-                r as f64 * px
-            );
-        }
-        for c in 0..=grid.cols() {
-            let _ = write!(
-                s,
-                r#"<line x1="{0:.2}" y1="0" x2="{0:.2}" y2="{1:.2}"/>"#,
-                c as f64 * px,
-                rows * px
-            );
-        }
-        let _ = writeln!(s, "</g>");
+}
+
+/// White grid lines over the cells (for small maps).
+fn svg_grid_lines(s: &mut String, grid: &Grid, px: f64, w: f64) {
+    let rows = grid.rows() as f64;
+    let _ = write!(s, r##"<g stroke="#ffffff" stroke-width="0.6">"##);
+    for r in 0..=grid.rows() {
+        let _ = write!(
+            s,
+            r#"<line x1="0" y1="{0:.2}" x2="{w:.2}" y2="{0:.2}"/>"#,
+            r as f64 * px
+        );
     }
-    let centre = |c: Cell| ((c.col as f64 + 0.5) * px, (c.row as f64 + 0.5) * px);
+    for c in 0..=grid.cols() {
+        let _ = write!(
+            s,
+            r#"<line x1="{0:.2}" y1="0" x2="{0:.2}" y2="{1:.2}"/>"#,
+            c as f64 * px,
+            rows * px
+        );
+    }
+    let _ = writeln!(s, "</g>");
+}
+
+/// The walk, leg by leg: sweeps dashed, transitions solid in the colour of their kind.
+fn svg_legs(s: &mut String, plan: &Plan, px: f64) {
+    let centre = |c: Cell| centre(c, px);
     let stroke = (px / 8.0).clamp(0.4, 3.0);
     for leg in &plan.path.legs {
         let cells = plan.path.leg_cells(leg);
@@ -175,19 +204,26 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
             points.join(" ")
         );
     }
-    if opts.labels && px >= 10.0 {
-        let size = (px * 0.45).min(14.0);
-        for seg in plan.segments.iter() {
-            let x = (seg.start as f64 + seg.len() as f64 / 2.0) * px;
-            let y = (seg.row as f64 + 0.5) * px + size * 0.35;
-            let _ = writeln!(
-                s,
-                r##"<text x="{x:.2}" y="{y:.2}" font-size="{size:.1}" text-anchor="middle" fill="#222" stroke="white" stroke-width="{:.1}" paint-order="stroke">{}</text>"##,
-                size * 0.25,
-                seg.id
-            );
-        }
+}
+
+/// Each segment's id at its middle.
+fn svg_labels(s: &mut String, plan: &Plan, px: f64) {
+    let size = (px * 0.45).min(14.0);
+    for seg in plan.segments.iter() {
+        let x = (seg.start as f64 + seg.len() as f64 / 2.0) * px;
+        let y = (seg.row as f64 + 0.5) * px + size * 0.35;
+        let _ = writeln!(
+            s,
+            r##"<text x="{x:.2}" y="{y:.2}" font-size="{size:.1}" text-anchor="middle" fill="#222" stroke="white" stroke-width="{:.1}" paint-order="stroke">{}</text>"##,
+            size * 0.25,
+            seg.id
+        );
     }
+}
+
+/// The start (a green circle) and the end (a blue square).
+fn svg_ends(s: &mut String, plan: &Plan, px: f64) {
+    let centre = |c: Cell| centre(c, px);
     let (sx, sy) = centre(plan.path.start);
     let _ = writeln!(
         s,
@@ -204,8 +240,10 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
         2.0 * half,
         2.0 * half
     );
-    let _ = writeln!(s, "</g>");
-    let ly = top + rows * px + 18.0;
+}
+
+/// The legend below the map, at `ly`.
+fn svg_legend(s: &mut String, plan: &Plan, ly: f64) {
     let _ = writeln!(
         s,
         r##"<text x="4" y="{ly:.1}" font-size="12"><tspan fill="#2ca02c">● start</tspan>  <tspan fill="#1f77b4">■ end</tspan>  <tspan fill="#008b8b">- - sweep</tspan>  <tspan fill="#d62728">— A*</tspan>  <tspan fill="#ff7f0e">— direct</tspan>  <tspan fill="#444444">— adjacent</tspan>  <tspan fill="#c000c0">— straight</tspan>  <tspan fill="#8c8c8c">■ obstacle</tspan>{}</text>"##,
@@ -215,8 +253,6 @@ pub fn plan_svg(grid: &Grid, plan: &Plan, opts: &SvgOptions) -> String {
             r##"  <tspan fill="#e07070">■ keep-out</tspan>  <tspan fill="#c8b878">■ not to cover (outside the region, or done)</tspan>"##
         }
     );
-    s.push_str("</svg>\n");
-    s
 }
 
 fn escape(text: &str) -> String {

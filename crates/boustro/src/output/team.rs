@@ -6,7 +6,7 @@
 use crate::output::json::{row_runs, runs};
 use crate::output::waypoints::{Waypoint, WaypointMode, waypoints_with};
 use crate::output::{ZoneRuns, map_hash};
-use crate::plan::PlanOptions;
+use crate::plan::{Plan, PlanOptions};
 use crate::team::{NO_ROBOT, TeamPlan};
 use boustro_grid::{Cell, Grid};
 use boustro_io::MapMeta;
@@ -450,7 +450,20 @@ pub fn team_svg(grid: &Grid, team: &TeamPlan, title: Option<&str>) -> String {
         let _ = writeln!(s, r#"<text x="4" y="19" font-size="16">{t}</text>"#);
     }
     let _ = writeln!(s, r#"<g transform="translate(0,{top:.1})">"#);
-    // cells as row runs of one fill
+    svg_cells(&mut s, grid, team, px);
+    svg_area_borders(&mut s, grid, team, px);
+    for (i, p) in team.robots.iter().enumerate() {
+        svg_robot_walk(&mut s, grid, i, p, px);
+    }
+    let _ = writeln!(s, "</g>");
+    svg_legend(&mut s, team, top + rows * px + 18.0);
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The cells as row runs of one fill: obstacles grey, keep-out light red, each area in
+/// its robot's light colour, cells of no area light grey.
+fn svg_cells(s: &mut String, grid: &Grid, team: &TeamPlan, px: f64) {
     let keepout = team.options.keepout.as_deref();
     let fill_of = |i: usize| -> String {
         if !grid.is_free_index(i) {
@@ -482,7 +495,11 @@ pub fn team_svg(grid: &Grid, team: &TeamPlan, title: Option<&str>) -> String {
             );
         }
     }
-    // borders between areas: cell edges between free cells of different areas
+}
+
+/// The borders between areas: one dark path along the cell edges between free cells of
+/// different areas.
+fn svg_area_borders(s: &mut String, grid: &Grid, team: &TeamPlan, px: f64) {
     let area = |r: u32, c: u32| team.split.area_of[grid.index(Cell::new(r, c))];
     let mut d = String::new();
     for r in 0..grid.rows() {
@@ -522,64 +539,69 @@ pub fn team_svg(grid: &Grid, team: &TeamPlan, title: Option<&str>) -> String {
             (px / 6.0).clamp(0.8, 3.0)
         );
     }
+}
+
+/// Robot `i`'s walk in its colour: runs of cover steps solid, of transit steps dashed;
+/// its end a square, its start a circle with its number.
+fn svg_robot_walk(s: &mut String, grid: &Grid, i: usize, p: &Plan, px: f64) {
     let centre = |c: Cell| ((c.col as f64 + 0.5) * px, (c.row as f64 + 0.5) * px);
     let stroke = (px / 8.0).clamp(0.5, 3.0);
-    for (i, p) in team.robots.iter().enumerate() {
-        let colour = hex(strong(i));
-        let cover = p.cover_flags(grid);
-        // runs of cover steps solid, of transit steps dashed
-        let cells = &p.path.cells;
-        let mut k = 0;
-        while k + 1 < cells.len() {
-            let kind = cover[k + 1];
-            let mut j = k + 1;
-            while j + 1 < cells.len() && cover[j + 1] == kind {
-                j += 1;
-            }
-            let points: Vec<String> = cells[k..=j]
-                .iter()
-                .map(|&c| {
-                    let (x, y) = centre(c);
-                    format!("{x:.2},{y:.2}")
-                })
-                .collect();
-            let dash = if kind {
-                String::new()
-            } else {
-                format!(
-                    r#" stroke-dasharray="{:.2},{:.2}""#,
-                    stroke * 3.0,
-                    stroke * 2.0
-                )
-            };
-            let _ = writeln!(
-                s,
-                r#"<polyline fill="none" stroke="{colour}" stroke-width="{stroke:.2}"{dash} stroke-linejoin="round" points="{}"/>"#,
-                points.join(" ")
-            );
-            k = j;
+    let colour = hex(strong(i));
+    let cover = p.cover_flags(grid);
+    let cells = &p.path.cells;
+    let mut k = 0;
+    while k + 1 < cells.len() {
+        let kind = cover[k + 1];
+        let mut j = k + 1;
+        while j + 1 < cells.len() && cover[j + 1] == kind {
+            j += 1;
         }
-        let (ex, ey) = centre(p.path.end());
-        let half = (px * 0.25).max(2.0);
+        let points: Vec<String> = cells[k..=j]
+            .iter()
+            .map(|&c| {
+                let (x, y) = centre(c);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect();
+        let dash = if kind {
+            String::new()
+        } else {
+            format!(
+                r#" stroke-dasharray="{:.2},{:.2}""#,
+                stroke * 3.0,
+                stroke * 2.0
+            )
+        };
         let _ = writeln!(
             s,
-            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="{colour}" stroke="black" stroke-width="0.5"/>"##,
-            ex - half,
-            ey - half,
-            2.0 * half,
-            2.0 * half
+            r#"<polyline fill="none" stroke="{colour}" stroke-width="{stroke:.2}"{dash} stroke-linejoin="round" points="{}"/>"#,
+            points.join(" ")
         );
-        let (sx, sy) = centre(p.path.start);
-        let rad = (px * 0.45).max(4.0);
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{sx:.2}" cy="{sy:.2}" r="{rad:.2}" fill="{colour}" stroke="white" stroke-width="1"/><text x="{sx:.2}" y="{:.2}" font-size="{:.1}" text-anchor="middle" fill="white">{i}</text>"##,
-            sy + rad * 0.4,
-            rad * 1.1
-        );
+        k = j;
     }
-    let _ = writeln!(s, "</g>");
-    let base = top + rows * px + 18.0;
+    let (ex, ey) = centre(p.path.end());
+    let half = (px * 0.25).max(2.0);
+    let _ = writeln!(
+        s,
+        r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="{colour}" stroke="black" stroke-width="0.5"/>"##,
+        ex - half,
+        ey - half,
+        2.0 * half,
+        2.0 * half
+    );
+    let (sx, sy) = centre(p.path.start);
+    let rad = (px * 0.45).max(4.0);
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{sx:.2}" cy="{sy:.2}" r="{rad:.2}" fill="{colour}" stroke="white" stroke-width="1"/><text x="{sx:.2}" y="{:.2}" font-size="{:.1}" text-anchor="middle" fill="white">{i}</text>"##,
+        sy + rad * 0.4,
+        rad * 1.1
+    );
+}
+
+/// The legend below the map, its first line at `base`: the makespan and its bound and
+/// what the marks mean, then each robot's length, four robots a line.
+fn svg_legend(s: &mut String, team: &TeamPlan, base: f64) {
     let _ = writeln!(
         s,
         r##"<text x="4" y="{base:.1}" font-size="12">makespan {:.1} (lower bound {:.1}); ● start, ■ end, solid cover, dashed transit, dark lines: area borders</text>"##,
@@ -604,8 +626,6 @@ pub fn team_svg(grid: &Grid, team: &TeamPlan, title: Option<&str>) -> String {
             spans.trim_end()
         );
     }
-    s.push_str("</svg>\n");
-    s
 }
 
 /// Draw a team plan as PNG bytes, as [`team_svg`] draws it (areas tinted, borders dark,

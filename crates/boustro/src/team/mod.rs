@@ -312,107 +312,150 @@ pub fn spread_starts(grid: &Grid, k: usize, conn: Connectivity) -> Result<Vec<Ce
 /// See the module documentation for an example.
 pub fn plan_team(grid: &Grid, starts: &[Cell], opts: &TeamOptions) -> Result<TeamPlan, TeamError> {
     check(grid, starts, opts)?;
-    let zones = Zones {
-        keepout: opts.keepout.clone(),
-        ..Zones::default()
-    };
-    let passable = zones.passable(grid);
     let k = starts.len();
-    let comps = Components::new(&passable);
-    let part_size = |s: Cell| {
-        let label = comps.label(&passable, s) as usize;
-        comps
+    let (mut run, split, depth) = TeamRun::new(grid, starts, opts);
+    // first balanced with quick plans (greedy walks, about linear time), then planned
+    // at the effort asked for, the longest walk's area shrunk round by round
+    let (split, depth) = if opts.plan.effort != Effort::Fast && k > 1 {
+        let (s, d, _) = run.balanced(split, depth, Effort::Fast, QUICK_ROUNDS, false)?;
+        (s, d)
+    } else {
+        (split, depth)
+    };
+    let targeted = opts.plan.effort != Effort::Fast;
+    let (split, _, plans) =
+        run.balanced(split, depth, opts.plan.effort, opts.rounds(), targeted)?;
+    Ok(run.finish(split, plans))
+}
+
+/// A split, the depths of its cells and the plans of its areas.
+type Planned = (Split, Vec<u32>, Vec<Plan>);
+
+/// What planning a team keeps from step to step: the map as the robots may pass it and
+/// its connected parts, the map's segments, the seeds and budget of the split, and the
+/// rounds and time spent so far.
+struct TeamRun<'a> {
+    grid: &'a Grid,
+    starts: &'a [Cell],
+    opts: &'a TeamOptions,
+    /// The map with the keep-out blocked.
+    passable: Grid,
+    comps: Components,
+    segments: Segments,
+    seeds: Vec<Cell>,
+    budget: split::Budget,
+    /// The cells a targeted balancing may plan again in all: a quarter of the map or
+    /// [`REPLAN_CELLS`], whichever is more.
+    replan_budget: usize,
+    rounds: u32,
+    timings: TeamTimings,
+}
+
+impl<'a> TeamRun<'a> {
+    /// The run's context, with the first split (from the chosen seeds) and its depths.
+    fn new(grid: &'a Grid, starts: &'a [Cell], opts: &'a TeamOptions) -> (Self, Split, Vec<u32>) {
+        let zones = Zones {
+            keepout: opts.keepout.clone(),
+            ..Zones::default()
+        };
+        let passable = zones.passable(grid);
+        let comps = Components::new(&passable);
+        let mut timings = TeamTimings::default();
+        let segments = boustro_decompose::decompose(grid);
+
+        let t = Instant::now();
+        let (seeds, split, depth) = choose_seeds(&passable, starts, opts.plan.connectivity);
+        let budget = split::Budget::full(&passable);
+        timings.split += t.elapsed();
+
+        let cells_total: usize = (0..grid.len())
+            .filter(|&i| passable.is_free_index(i))
+            .count();
+        let replan_budget = (cells_total / 4).max(REPLAN_CELLS);
+        let run = TeamRun {
+            grid,
+            starts,
+            opts,
+            passable,
+            comps,
+            segments,
+            seeds,
+            budget,
+            replan_budget,
+            rounds: 0,
+            timings,
+        };
+        (run, split, depth)
+    }
+
+    /// The size of the connected part of the passable map that holds `s`.
+    fn part_size(&self, s: Cell) -> usize {
+        let label = self.comps.label(&self.passable, s) as usize;
+        self.comps
             .sizes()
             .get(label.wrapping_sub(1))
             .copied()
             .unwrap_or(0)
-    };
-    let mut timings = TeamTimings::default();
-    let segments = boustro_decompose::decompose(grid);
+    }
 
-    let t = Instant::now();
-    let (seeds, best_split, best_depth) = choose_seeds(&passable, starts, opts.plan.connectivity);
-    let budget = split::Budget::full(&passable);
-    timings.split += t.elapsed();
-
-    // plan every area at `effort` (reusing the plans of areas that did not change)
-    let plan_areas = |split: &Split,
-                      old: Option<(&Split, &[Plan])>,
-                      effort: Effort|
-     -> Result<Vec<Plan>, TeamError> {
+    /// Plan every area at `effort` (reusing the plans of areas that did not change).
+    fn plan_areas(
+        &self,
+        split: &Split,
+        old: Option<(&Split, &[Plan])>,
+        effort: Effort,
+    ) -> Result<Vec<Plan>, TeamError> {
         let at = TeamOptions {
             plan: PlanOptions {
                 effort,
-                ..opts.plan.clone()
+                ..self.opts.plan.clone()
             },
-            ..opts.clone()
+            ..self.opts.clone()
         };
-        (0..k)
+        (0..self.starts.len())
             .into_par_iter()
             .map(|i| {
                 let same = old.is_some_and(|(s, _)| same_area(s, split, i));
                 if let Some((_, plans)) = old.filter(|_| same) {
                     return Ok(plans[i].clone());
                 }
-                let whole = split.sizes[i] == part_size(starts[i]);
-                plan_area(grid, split, i, starts[i], whole, &at, &segments)
+                let start = self.starts[i];
+                let whole = split.sizes[i] == self.part_size(start);
+                plan_area(self.grid, split, i, start, whole, &at, &self.segments)
                     .map_err(|source| TeamError::Plan { robot: i, source })
             })
             .collect()
-    };
-    let score = |plans: &[Plan]| {
-        let lengths: Vec<f64> = plans.iter().map(Plan::length).collect();
-        (
-            lengths.iter().copied().fold(0.0, f64::max),
-            lengths.iter().sum::<f64>(),
-        )
-    };
-    // plan the split at `effort`, then re-balance with the planned lengths and plan the
-    // changed areas again, up to `max` plans in all, keeping a round only if it is
-    // better; `targeted`: cells move only out of the longest walk's area, a round that
-    // does not pay is tried again with half the moves, and rounds go on while the areas
-    // planned again hold less than a quarter of the map or REPLAN_CELLS (so a round costs a few
-    // areas' plans, not all of them)
-    let mut rounds = 0;
-    let cells_total: usize = (0..grid.len())
-        .filter(|&i| passable.is_free_index(i))
-        .count();
-    let replan_budget = (cells_total / 4).max(REPLAN_CELLS);
-    let mut balanced = |split: Split,
-                        depth: Vec<u32>,
-                        effort: Effort,
-                        max: u32,
-                        targeted: bool,
-                        timings: &mut TeamTimings|
-     -> Result<(Split, Vec<u32>, Vec<Plan>), TeamError> {
+    }
+
+    /// Plan the split at `effort`, then re-balance with the planned lengths and plan the
+    /// changed areas again, up to `max` plans in all, keeping a round only if it is
+    /// better; `targeted`: cells move only out of the longest walk's area, a round that
+    /// does not pay is tried again with half the moves, and rounds go on while the areas
+    /// planned again hold less than a quarter of the map or [`REPLAN_CELLS`] (so a round
+    /// costs a few areas' plans, not all of them).
+    fn balanced(
+        &mut self,
+        split: Split,
+        depth: Vec<u32>,
+        effort: Effort,
+        max: u32,
+        targeted: bool,
+    ) -> Result<Planned, TeamError> {
+        let k = self.starts.len();
         let t = Instant::now();
         let mut best = (split, depth, Vec::new());
-        best.2 = plan_areas(&best.0, None, effort)?;
-        timings.plan += t.elapsed();
-        rounds += 1;
+        best.2 = self.plan_areas(&best.0, None, effort)?;
+        self.timings.plan += t.elapsed();
+        self.rounds += 1;
         let mut replanned = 0;
         // cells that may move in a round: all that balance the costs, then half as many
         // after a round that did not pay
         let mut moves = usize::MAX;
         for _ in 1..max {
-            if k < 2 || (targeted && replanned >= replan_budget) {
+            if k < 2 || (targeted && replanned >= self.replan_budget) {
                 break;
             }
-            // each robot's way to its area and planned length per cell of it, as its
-            // estimated costs
-            let costs = planned_costs(grid, &best.2, &best.0);
-            let longest = (0..k).max_by(|&a, &b| {
-                best.2[a]
-                    .length()
-                    .total_cmp(&best.2[b].length())
-                    .then(b.cmp(&a))
-            });
-            let giver = if targeted { longest } else { None };
-            let t = Instant::now();
-            let (mut s, mut d) = (best.0.clone(), best.1.clone());
-            let limited = split::Budget { moves, ..budget };
-            let moved = split::balance(&passable, &mut s, &mut d, &seeds, &costs, limited, giver);
-            timings.split += t.elapsed();
+            let (s, d, moved) = self.rebalance(&best, moves, targeted);
             if moved == 0 {
                 break;
             }
@@ -422,9 +465,9 @@ pub fn plan_team(grid: &Grid, starts: &[Cell], opts: &TeamOptions) -> Result<Tea
                 .sum();
             replanned += changed;
             let t = Instant::now();
-            let plans = plan_areas(&s, Some((&best.0, &best.2)), effort)?;
-            timings.plan += t.elapsed();
-            rounds += 1;
+            let plans = self.plan_areas(&s, Some((&best.0, &best.2)), effort)?;
+            self.timings.plan += t.elapsed();
+            self.rounds += 1;
             let (new, old) = (score(&plans), score(&best.2));
             let better = new.0 < old.0 - 1e-9 || (new.0 <= old.0 + 1e-9 && new.1 < old.1 - 1e-9);
             if better {
@@ -437,48 +480,74 @@ pub fn plan_team(grid: &Grid, starts: &[Cell], opts: &TeamOptions) -> Result<Tea
             }
         }
         Ok(best)
-    };
-    // first balanced with quick plans (greedy walks, about linear time), then planned
-    // at the effort asked for, the longest walk's area shrunk round by round
-    let (split0, depth0) = (best_split, best_depth);
-    let (split0, depth0) = if opts.plan.effort != Effort::Fast && k > 1 {
-        let (s, d, _) = balanced(
-            split0,
-            depth0,
-            Effort::Fast,
-            QUICK_ROUNDS,
-            false,
-            &mut timings,
-        )?;
-        (s, d)
-    } else {
-        (split0, depth0)
-    };
-    let targeted = opts.plan.effort != Effort::Fast;
-    let (best_split, _, best_plans) = balanced(
-        split0,
-        depth0,
-        opts.plan.effort,
-        opts.rounds(),
-        targeted,
-        &mut timings,
-    )?;
+    }
 
-    let unreachable = (0..grid.len())
-        .filter(|&i| passable.is_free_index(i) && best_split.area_of[i] == NO_ROBOT)
-        .map(|i| grid.cell(i))
-        .collect();
-    let bound = team_lower_bound(grid, starts, opts.plan.connectivity, &opts.rules());
-    Ok(TeamPlan {
-        seeds,
-        robots: best_plans,
-        split: best_split,
-        unreachable,
-        bound,
-        options: opts.clone(),
-        rounds,
-        timings,
-    })
+    /// One balancing of `best`'s split, moving at most `moves` cells (with `targeted`,
+    /// only out of the longest walk's area): each robot's way to its area and planned
+    /// length per cell of it are its estimated costs. The new split, its depths and the
+    /// cells moved.
+    fn rebalance(
+        &mut self,
+        best: &Planned,
+        moves: usize,
+        targeted: bool,
+    ) -> (Split, Vec<u32>, usize) {
+        let (split, depth, plans) = best;
+        let costs = planned_costs(self.grid, plans, split);
+        let longest = (0..self.starts.len()).max_by(|&a, &b| {
+            plans[a]
+                .length()
+                .total_cmp(&plans[b].length())
+                .then(b.cmp(&a))
+        });
+        let giver = if targeted { longest } else { None };
+        let t = Instant::now();
+        let (mut s, mut d) = (split.clone(), depth.clone());
+        let limited = split::Budget {
+            moves,
+            ..self.budget
+        };
+        let moved = split::balance(
+            &self.passable,
+            &mut s,
+            &mut d,
+            &self.seeds,
+            &costs,
+            limited,
+            giver,
+        );
+        self.timings.split += t.elapsed();
+        (s, d, moved)
+    }
+
+    /// The team plan of the final split and its plans.
+    fn finish(self, split: Split, plans: Vec<Plan>) -> TeamPlan {
+        let (grid, opts) = (self.grid, self.opts);
+        let unreachable = (0..grid.len())
+            .filter(|&i| self.passable.is_free_index(i) && split.area_of[i] == NO_ROBOT)
+            .map(|i| grid.cell(i))
+            .collect();
+        let bound = team_lower_bound(grid, self.starts, opts.plan.connectivity, &opts.rules());
+        TeamPlan {
+            seeds: self.seeds,
+            robots: plans,
+            split,
+            unreachable,
+            bound,
+            options: opts.clone(),
+            rounds: self.rounds,
+            timings: self.timings,
+        }
+    }
+}
+
+/// A team's score: its longest walk, then the sum of its walks.
+fn score(plans: &[Plan]) -> (f64, f64) {
+    let lengths: Vec<f64> = plans.iter().map(Plan::length).collect();
+    (
+        lengths.iter().copied().fold(0.0, f64::max),
+        lengths.iter().sum::<f64>(),
+    )
 }
 
 /// Each robot's estimated costs from its plan: its way to its area (the walk before its

@@ -351,152 +351,241 @@ pub(crate) fn balance(
     budget: Budget,
     giver: Option<usize>,
 ) -> usize {
-    let weights = &costs.per_cell;
-    let k = starts.len();
-    if k < 2 {
+    if starts.len() < 2 {
         return 0;
     }
-    let is_start: Vec<bool> = {
-        let mut v = vec![false; grid.len()];
-        for &s in starts {
-            v[grid.index(s)] = true;
-        }
-        v
-    };
-    let mut cost: Vec<u64> = (0..k).map(|r| costs.of(r, split.sizes[r])).collect();
-    // moving `m` cells from `from` to `to` leaves `to` no costlier than `from`
-    let worth = |cost: &[u64], from: usize, to: usize, m: u64| {
-        cost[from] >= cost[to] + m * (weights[from] + weights[to])
-    };
-    let mut moved_total = 0;
-    // flood fills of the exact test, in cells of the areas filled
-    let mut work_left = budget.flood;
-    let passes = budget.passes;
-    let mut flood = Flood::new(grid.len());
+    let mut b = Balancer::new(grid, split, starts, costs, budget);
     // the cells on a border between two areas, kept up to date around the cells moved
-    let on_border = |area_of: &[u32], i: usize| {
-        let a = area_of[i];
-        a != NO_ROBOT && orthogonal(grid, i).any(|j| area_of[j] != a && area_of[j] != NO_ROBOT)
-    };
     let mut border: Vec<usize> = (0..grid.len())
-        .filter(|&i| on_border(&split.area_of, i))
+        .filter(|&i| on_border(grid, &split.area_of, i))
         .collect();
-    let mut seen = vec![0u32; grid.len()];
-    let mut stamp = 0u32;
     let mut touched: Vec<usize> = Vec::new();
-    for _ in 0..passes {
-        // (gap between the two areas, depth in the giver, cell, to)
-        let mut candidates: Vec<(Reverse<u64>, Reverse<u32>, usize, u32)> = Vec::new();
+    for _ in 0..budget.passes {
         touched.clear();
-        for &i in &border {
-            let from = split.area_of[i];
-            if from == NO_ROBOT || is_start[i] || giver.is_some_and(|g| g as u32 != from) {
-                continue;
-            }
-            let to = orthogonal(grid, i)
-                .map(|j| split.area_of[j])
-                .filter(|&a| a != from && a != NO_ROBOT)
-                .min_by_key(|&a| (cost[a as usize], a));
-            let Some(to) = to else { continue };
-            if worth(&cost, from as usize, to as usize, 1) {
-                let gap = cost[from as usize] - cost[to as usize];
-                candidates.push((Reverse(gap), Reverse(depth[i]), i, to));
-            }
-        }
+        let candidates = b.candidates(split, depth, &border, giver);
         if candidates.is_empty() {
             break;
         }
+        let mut moved = b.move_singles(split, depth, &candidates, &mut touched);
+        if moved == 0 {
+            moved = b.move_pieces(split, depth, &candidates, &mut touched);
+        }
+        b.moved_total += moved;
+        if moved == 0 {
+            break;
+        }
+        border = b.next_border(&split.area_of, &border, &touched);
+    }
+    b.moved_total
+}
+
+/// A cell that may move: (gap between the two areas, depth in the giver, cell, to).
+type Candidate = (Reverse<u64>, Reverse<u32>, usize, u32);
+
+/// The state of one [`balance`]: the areas' costs as cells move and the work left.
+struct Balancer<'a> {
+    grid: &'a Grid,
+    starts: &'a [Cell],
+    /// Cost of one cell of each area.
+    weights: &'a [u64],
+    is_start: Vec<bool>,
+    /// Each area's cost now.
+    cost: Vec<u64>,
+    /// Cells that may move, in all.
+    moves: usize,
+    /// Flood fills of the exact test left, in cells of the areas filled.
+    work_left: usize,
+    flood: Flood,
+    moved_total: usize,
+    /// Marks of the cells looked at for the next border.
+    seen: Vec<u32>,
+    stamp: u32,
+}
+
+impl<'a> Balancer<'a> {
+    fn new(
+        grid: &'a Grid,
+        split: &Split,
+        starts: &'a [Cell],
+        costs: &'a Costs,
+        budget: Budget,
+    ) -> Self {
+        let mut is_start = vec![false; grid.len()];
+        for &s in starts {
+            is_start[grid.index(s)] = true;
+        }
+        let cost = (0..starts.len())
+            .map(|r| costs.of(r, split.sizes[r]))
+            .collect();
+        Balancer {
+            grid,
+            starts,
+            weights: &costs.per_cell,
+            is_start,
+            cost,
+            moves: budget.moves,
+            work_left: budget.flood,
+            flood: Flood::new(grid.len()),
+            moved_total: 0,
+            seen: vec![0u32; grid.len()],
+            stamp: 0,
+        }
+    }
+
+    /// Moving `m` cells from `from` to `to` leaves `to` no costlier than `from`.
+    fn worth(&self, from: usize, to: usize, m: u64) -> bool {
+        self.cost[from] >= self.cost[to] + m * (self.weights[from] + self.weights[to])
+    }
+
+    /// The border cells worth moving to their cheapest neighbouring area (with `giver`,
+    /// only out of that robot's area), the largest gap first, then the deepest.
+    fn candidates(
+        &self,
+        split: &Split,
+        depth: &[u32],
+        border: &[usize],
+        giver: Option<usize>,
+    ) -> Vec<Candidate> {
+        let mut candidates = Vec::new();
+        for &i in border {
+            let from = split.area_of[i];
+            if from == NO_ROBOT || self.is_start[i] || giver.is_some_and(|g| g as u32 != from) {
+                continue;
+            }
+            let to = orthogonal(self.grid, i)
+                .map(|j| split.area_of[j])
+                .filter(|&a| a != from && a != NO_ROBOT)
+                .min_by_key(|&a| (self.cost[a as usize], a));
+            let Some(to) = to else { continue };
+            if self.worth(from as usize, to as usize, 1) {
+                let gap = self.cost[from as usize] - self.cost[to as usize];
+                candidates.push((Reverse(gap), Reverse(depth[i]), i, to));
+            }
+        }
         candidates.sort_unstable();
+        candidates
+    }
+
+    /// Move `cells` from area `f` to area `t`, and their costs with them.
+    fn take(&mut self, split: &mut Split, depth: &mut [u32], cells: &[usize], f: usize, t: usize) {
+        let m = cells.len() as u64;
+        move_cells(self.grid, split, depth, cells, f, t);
+        self.cost[f] -= m * self.weights[f];
+        self.cost[t] += m * self.weights[t];
+    }
+
+    /// Move each candidate still worth it whose area stays connected without it (by the
+    /// local test). The cells moved.
+    fn move_singles(
+        &mut self,
+        split: &mut Split,
+        depth: &mut [u32],
+        candidates: &[Candidate],
+        touched: &mut Vec<usize>,
+    ) -> usize {
+        let grid = self.grid;
         let mut moved = 0;
-        for &(_, _, i, to) in &candidates {
+        for &(_, _, i, to) in candidates {
             let from = split.area_of[i];
             let (f, t) = (from as usize, to as usize);
             if from == NO_ROBOT
-                || moved_total + moved >= budget.moves
-                || !worth(&cost, f, t, 1)
+                || self.moved_total + moved >= self.moves
+                || !self.worth(f, t, 1)
                 || !orthogonal(grid, i).any(|j| split.area_of[j] == to)
                 || !removable(grid, &split.area_of, i, from)
             {
                 continue;
             }
-            move_cells(grid, split, depth, &[i], f, t);
-            cost[f] -= weights[f];
-            cost[t] += weights[t];
+            self.take(split, depth, &[i], f, t);
             touched.push(i);
             moved += 1;
         }
-        if moved == 0 {
-            // stuck where the local test is not enough: judge connectivity by flood
-            // fills; a cell its area's start reaches only through it moves with all it
-            // holds up (which then hangs on the taker through it)
-            let mut relaxed: Option<(u64, Vec<usize>, usize, usize)> = None;
-            for &(_, _, i, to) in &candidates {
-                let from = split.area_of[i];
-                let (f, t) = (from as usize, to as usize);
-                if from == NO_ROBOT
-                    || !worth(&cost, f, t, 1)
-                    || !orthogonal(grid, i).any(|j| split.area_of[j] == to)
-                {
-                    continue;
-                }
-                if work_left < split.sizes[f] {
-                    break;
-                }
-                work_left -= split.sizes[f];
-                let piece = flood.cut_off(grid, &split.area_of, grid.index(starts[f]), i);
-                let m = piece.len() as u64;
-                if moved_total + moved + piece.len() > budget.moves {
-                    continue;
-                }
-                if worth(&cost, f, t, m) {
-                    move_cells(grid, split, depth, &piece, f, t);
-                    cost[f] -= m * weights[f];
-                    cost[t] += m * weights[t];
-                    moved += piece.len();
-                    touched.extend_from_slice(&piece);
-                    continue;
-                }
-                // too large to leave the taker no costlier; still worth it if the pair's
-                // larger cost goes down (so the costs sorted from the largest only ever
-                // go down, and balancing ends)
-                let after = (cost[f] - m * weights[f]).max(cost[t] + m * weights[t]);
-                if after < cost[f] && relaxed.as_ref().is_none_or(|b| after < b.0) {
-                    relaxed = Some((after, piece, f, t));
-                }
-            }
-            if moved == 0
-                && let Some((_, piece, f, t)) = relaxed
+        moved
+    }
+
+    /// Stuck where the local test is not enough: judge connectivity by flood fills; a
+    /// cell its area's start reaches only through it moves with all it holds up (which
+    /// then hangs on the taker through it). The cells moved.
+    fn move_pieces(
+        &mut self,
+        split: &mut Split,
+        depth: &mut [u32],
+        candidates: &[Candidate],
+        touched: &mut Vec<usize>,
+    ) -> usize {
+        let grid = self.grid;
+        let mut moved = 0;
+        let mut relaxed: Option<(u64, Vec<usize>, usize, usize)> = None;
+        for &(_, _, i, to) in candidates {
+            let from = split.area_of[i];
+            let (f, t) = (from as usize, to as usize);
+            if from == NO_ROBOT
+                || !self.worth(f, t, 1)
+                || !orthogonal(grid, i).any(|j| split.area_of[j] == to)
             {
-                let m = piece.len() as u64;
-                move_cells(grid, split, depth, &piece, f, t);
-                cost[f] -= m * weights[f];
-                cost[t] += m * weights[t];
+                continue;
+            }
+            if self.work_left < split.sizes[f] {
+                break;
+            }
+            self.work_left -= split.sizes[f];
+            let piece = self
+                .flood
+                .cut_off(grid, &split.area_of, grid.index(self.starts[f]), i);
+            let m = piece.len() as u64;
+            if self.moved_total + moved + piece.len() > self.moves {
+                continue;
+            }
+            if self.worth(f, t, m) {
+                self.take(split, depth, &piece, f, t);
                 moved += piece.len();
                 touched.extend_from_slice(&piece);
+                continue;
+            }
+            // too large to leave the taker no costlier; still worth it if the pair's
+            // larger cost goes down (so the costs sorted from the largest only ever
+            // go down, and balancing ends)
+            let after =
+                (self.cost[f] - m * self.weights[f]).max(self.cost[t] + m * self.weights[t]);
+            if after < self.cost[f] && relaxed.as_ref().is_none_or(|b| after < b.0) {
+                relaxed = Some((after, piece, f, t));
             }
         }
-        moved_total += moved;
-        if moved == 0 {
-            break;
+        if moved == 0
+            && let Some((_, piece, f, t)) = relaxed
+        {
+            self.take(split, depth, &piece, f, t);
+            moved += piece.len();
+            touched.extend_from_slice(&piece);
         }
-        // the border after the moves: the old one and the moved cells' neighbourhoods
-        stamp += 1;
+        moved
+    }
+
+    /// The border after the moves: the old one and the moved cells' neighbourhoods.
+    fn next_border(&mut self, area_of: &[u32], border: &[usize], touched: &[usize]) -> Vec<usize> {
+        let grid = self.grid;
+        self.stamp += 1;
         let around: Vec<usize> = touched
             .iter()
             .flat_map(|&i| std::iter::once(i).chain(orthogonal(grid, i)))
             .collect();
         let mut next = Vec::with_capacity(border.len() + around.len());
         for &i in border.iter().chain(&around) {
-            if seen[i] != stamp {
-                seen[i] = stamp;
-                if on_border(&split.area_of, i) {
+            if self.seen[i] != self.stamp {
+                self.seen[i] = self.stamp;
+                if on_border(grid, area_of, i) {
                     next.push(i);
                 }
             }
         }
-        border = next;
+        next
     }
-    moved_total
+}
+
+/// Cell `i` is in an area and next to another area.
+fn on_border(grid: &Grid, area_of: &[u32], i: usize) -> bool {
+    let a = area_of[i];
+    a != NO_ROBOT && orthogonal(grid, i).any(|j| area_of[j] != a && area_of[j] != NO_ROBOT)
 }
 
 /// The flood fills [`balance`] may make, as cells filled per cell of the map.
