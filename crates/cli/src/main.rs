@@ -381,15 +381,13 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         // no output may overwrite an input or another output
         let mut inputs = args.robot.inputs_of(map);
         inputs.extend(args.zones.inputs());
-        files::check_outputs(
-            &inputs,
-            &[
-                ("--json", args.json.as_deref()),
-                ("--svg", args.svg.as_deref()),
-                ("--html", args.html.as_deref()),
-            ],
-            args.robot.named_outputs(),
-        )?;
+        let outputs = PlanFiles {
+            json: args.json.as_deref(),
+            svg: args.svg.as_deref(),
+            html: args.html.as_deref(),
+            robot: &args.robot,
+        };
+        outputs.check(&inputs)?;
         let t0 = Instant::now();
         let prepared = robot::prepare(map, &args.robot, args.planning.max_cells)?;
         let grid = prepared.grid();
@@ -410,17 +408,7 @@ fn cmd_plan(args: PlanArgs) -> Result<()> {
         let report = Report::with_rules(grid, &plan.path, &plan.rules());
         let v = validate_with(grid, &plan.path, plan.length(), &plan.rules());
         let t1 = Instant::now();
-        write_plan(
-            map,
-            &prepared,
-            &plan,
-            &report,
-            &v,
-            args.json.as_deref(),
-            args.svg.as_deref(),
-            args.html.as_deref(),
-            &args.robot,
-        )?;
+        write_plan(map, &prepared, &plan, &report, &v, outputs)?;
         let write_time = t1.elapsed();
         if args.verbose {
             let t = plan.timings;
@@ -559,20 +547,47 @@ fn print_table(rows: Vec<TableRow>) {
     }
 }
 
-/// Write the plan's files: `--json`, `--svg`, `--html` and the robot outputs (each
-/// atomically).
-#[allow(clippy::too_many_arguments)]
+/// The files of one plan that `plan` and `resume` write: `--json`, `--svg`, `--html`
+/// (each `None` when not asked for) and the robot outputs of `robot`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PlanFiles<'a> {
+    pub(crate) json: Option<&'a Path>,
+    pub(crate) svg: Option<&'a Path>,
+    pub(crate) html: Option<&'a Path>,
+    pub(crate) robot: &'a robot::RobotArgs,
+}
+
+impl PlanFiles<'_> {
+    /// No output may overwrite an input (`inputs`, each with what it is) or another
+    /// output.
+    pub(crate) fn check(&self, inputs: &[(String, PathBuf)]) -> Result<()> {
+        files::check_outputs(
+            inputs,
+            &[
+                ("--json", self.json),
+                ("--svg", self.svg),
+                ("--html", self.html),
+            ],
+            self.robot.named_outputs(),
+        )
+    }
+}
+
+/// Write the plan's files (each atomically).
 pub(crate) fn write_plan(
     map: &Path,
     prepared: &robot::Prepared,
     plan: &boustro::Plan,
     report: &Report,
     v: &boustro::metrics::Validation,
-    json: Option<&Path>,
-    svg: Option<&Path>,
-    html: Option<&Path>,
-    robot_args: &robot::RobotArgs,
+    outputs: PlanFiles<'_>,
 ) -> Result<()> {
+    let PlanFiles {
+        json,
+        svg,
+        html,
+        robot: robot_args,
+    } = outputs;
     let grid = prepared.grid();
     if json.is_some() || html.is_some() {
         let mut doc = PlanDocument::measured(grid, plan, report.clone(), v);

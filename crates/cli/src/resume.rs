@@ -6,13 +6,14 @@
 //! what is done; the rest goes to [`boustro::replan`], and the result is written in every
 //! format `plan` writes.
 
-use crate::zones::pose_cell;
+use crate::PlanFiles;
+use crate::zones::{pose_cell, read_planned};
 use crate::{files, robot};
 use anyhow::{Context, Result, bail};
 use boustro::grid::Heading;
 use boustro::metrics::{Report, validate_with};
 use boustro::output::{PlanDocument, map_hash};
-use boustro::robot::zones::{ZoneKind, load_zone};
+use boustro::robot::zones::ZoneKind;
 use boustro::{Cell, Effort, Grid, PlanOptions, Zones};
 use std::path::{Path, PathBuf};
 
@@ -77,63 +78,19 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         files::check_writable(out)?;
     }
     let doc = read_plan(&args.plan)?;
-    let map: PathBuf = match (&args.map, &doc.map_file) {
-        (Some(m), _) => m.clone(),
-        (None, Some(m)) => PathBuf::from(m),
-        (None, None) => bail!(
-            "{}: the plan names no map file (expected --map MAP, the map it was planned on or the map now)",
-            args.plan.display()
-        ),
+    let map = map_of(&args, &doc)?;
+    let outputs = PlanFiles {
+        json: args.json.as_deref(),
+        svg: args.svg.as_deref(),
+        html: args.html.as_deref(),
+        robot: &args.robot,
     };
-    // no output may overwrite an input or another output
-    let mut inputs = args.robot.inputs_of(&map);
-    inputs.push((
-        format!("the plan {}", args.plan.display()),
-        args.plan.clone(),
-    ));
-    for k in &args.keepout {
-        inputs.push((format!("the --keepout file {}", k.display()), k.clone()));
-    }
-    if let Some(c) = &args.covered {
-        inputs.push((format!("the --covered file {}", c.display()), c.clone()));
-    }
-    files::check_outputs(
-        &inputs,
-        &[
-            ("--json", args.json.as_deref()),
-            ("--svg", args.svg.as_deref()),
-            ("--html", args.html.as_deref()),
-        ],
-        args.robot.named_outputs(),
-    )?;
+    outputs.check(&inputs(&args, &map))?;
 
     let prepared = robot::prepare(&map, &args.robot, args.max_cells)?;
     let grid = prepared.grid();
     check_same_map(&args, &doc, &prepared, &map)?;
-
-    // the plan's zones, and more keep-out
-    let mut zones: Zones = doc
-        .zones
-        .as_ref()
-        .map(|z| z.to_zones(grid.rows(), grid.cols()))
-        .unwrap_or_default();
-    for k in &args.keepout {
-        let fine = load_zone(
-            k,
-            ZoneKind::Keepout,
-            prepared.fine.grid.rows(),
-            prepared.fine.grid.cols(),
-            prepared.fine.meta.as_ref(),
-        )?;
-        let planned = match &prepared.reduced {
-            Some(r) => fine.on_planned(ZoneKind::Keepout, r),
-            None => fine,
-        };
-        let all = zones.keepout.get_or_insert_with(|| vec![false; grid.len()]);
-        for (a, &b) in all.iter_mut().zip(planned.as_slice()) {
-            *a |= b;
-        }
-    }
+    let zones = zones_now(&args, &doc, &prepared)?;
 
     // what the plan covers, and what of it is done
     let cover_idx = cover_indices(&doc, &args.plan)?;
@@ -141,91 +98,22 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
     for &k in &cover_idx {
         to_cover[grid.index(doc.path[k])] = true;
     }
-    // (covered, where the robot stopped, the walk ahead of it)
-    let (covered, stopped, ahead) = match (args.done, &args.covered) {
-        (Some(n), _) => {
-            let last = driven_until(&doc, n, &args.plan)?;
-            let mut covered = vec![false; grid.len()];
-            if let Some(last) = last {
-                for &k in cover_idx.iter().filter(|&&k| k <= last) {
-                    covered[grid.index(doc.path[k])] = true;
-                }
-            }
-            let next = last.map_or(0, |k| k + 1);
-            (
-                covered,
-                Some(last.map_or(doc.start, |k| doc.path[k])),
-                &doc.path[next..],
-            )
-        }
-        (None, Some(file)) => {
-            let fine = load_zone(
-                file,
-                ZoneKind::Covered,
-                prepared.fine.grid.rows(),
-                prepared.fine.grid.cols(),
-                prepared.fine.meta.as_ref(),
-            )
-            .with_context(|| format!("{}: --covered", args.plan.display()))?;
-            let planned = match &prepared.reduced {
-                Some(r) => fine.on_planned(ZoneKind::Covered, r),
-                None => fine,
-            };
-            (planned.as_slice().to_vec(), None, &doc.path[..])
-        }
-        (None, None) => {
-            bail!("give --done N or --covered FILE (expected what of the plan is done)")
-        }
-    };
-    let start = match (args.pose, args.at, stopped) {
-        (Some((x, y)), _, _) => pose_cell(
-            &prepared,
-            &zones,
-            x,
-            y,
-            "--pose",
-            &map.display().to_string(),
-        )?,
-        (None, Some(c), _) => c,
-        (None, None, Some(c)) => c,
-        (None, None, None) => bail!(
-            "{}: with --covered, give where the robot is now (expected --pose X,Y or --at ROW,COL)",
-            args.plan.display()
-        ),
-    };
+    let (covered, stopped, ahead) = done(&args, &doc, &prepared, &cover_idx)?;
+    let start = where_now(&args, &prepared, &zones, stopped, &map)?;
 
-    // the plan's options; its way home is now a way to its start
-    let mut opts: PlanOptions = doc.options.clone();
-    if opts.return_home {
-        opts.return_home = false;
-        opts.end = Some(doc.start);
-    }
-    if let Some(e) = args.effort {
-        opts.effort = e;
-    }
     let planner = args.planner.clone().unwrap_or_else(|| doc.planner.clone());
     let left = boustro::Leftover {
         to_cover: &to_cover,
         covered: &covered,
         ahead,
     };
-    let r = boustro::replan(grid, &left, start, &planner, &opts, &zones)
+    let r = boustro::replan(grid, &left, start, &planner, &options(&args, &doc), &zones)
         .with_context(|| map.display().to_string())?;
     let plan = &r.plan;
     let rules = plan.rules();
     let report = Report::with_rules(grid, &plan.path, &rules);
     let v = validate_with(grid, &plan.path, plan.length(), &rules);
-    crate::write_plan(
-        &map,
-        &prepared,
-        plan,
-        &report,
-        &v,
-        args.json.as_deref(),
-        args.svg.as_deref(),
-        args.html.as_deref(),
-        &args.robot,
-    )?;
+    crate::write_plan(&map, &prepared, plan, &report, &v, outputs)?;
     let done = (0..grid.len())
         .filter(|&i| to_cover[i] && covered[i])
         .count();
@@ -242,6 +130,123 @@ pub fn cmd_resume(args: ResumeArgs) -> Result<()> {
         eprintln!("boustro: warning: {}: {}", map.display(), v.summary());
     }
     Ok(())
+}
+
+/// The map to plan on: `--map`, else the plan's own map file.
+fn map_of(args: &ResumeArgs, doc: &PlanDocument) -> Result<PathBuf> {
+    Ok(match (&args.map, &doc.map_file) {
+        (Some(m), _) => m.clone(),
+        (None, Some(m)) => PathBuf::from(m),
+        (None, None) => bail!(
+            "{}: the plan names no map file (expected --map MAP, the map it was planned on or the map now)",
+            args.plan.display()
+        ),
+    })
+}
+
+/// The files `resume` reads, each with what it is (no output may overwrite one): the
+/// map's, the plan, the `--keepout` files and the `--covered` file.
+fn inputs(args: &ResumeArgs, map: &Path) -> Vec<(String, PathBuf)> {
+    let mut inputs = args.robot.inputs_of(map);
+    inputs.push((
+        format!("the plan {}", args.plan.display()),
+        args.plan.clone(),
+    ));
+    for k in &args.keepout {
+        inputs.push((format!("the --keepout file {}", k.display()), k.clone()));
+    }
+    if let Some(c) = &args.covered {
+        inputs.push((format!("the --covered file {}", c.display()), c.clone()));
+    }
+    inputs
+}
+
+/// The plan's zones, with the `--keepout` areas added to its keep-out.
+fn zones_now(args: &ResumeArgs, doc: &PlanDocument, prepared: &robot::Prepared) -> Result<Zones> {
+    let grid = prepared.grid();
+    let mut zones: Zones = doc
+        .zones
+        .as_ref()
+        .map(|z| z.to_zones(grid.rows(), grid.cols()))
+        .unwrap_or_default();
+    for k in &args.keepout {
+        let planned = read_planned(k, ZoneKind::Keepout, prepared)?;
+        let all = zones.keepout.get_or_insert_with(|| vec![false; grid.len()]);
+        for (a, &b) in all.iter_mut().zip(planned.as_slice()) {
+            *a |= b;
+        }
+    }
+    Ok(zones)
+}
+
+/// What of the plan is done, by `--done N` or `--covered FILE`: the cells covered,
+/// where the robot stopped (with `--done`) and the walk ahead of it.
+fn done<'d>(
+    args: &ResumeArgs,
+    doc: &'d PlanDocument,
+    prepared: &robot::Prepared,
+    cover_idx: &[usize],
+) -> Result<(Vec<bool>, Option<Cell>, &'d [Cell])> {
+    let grid = prepared.grid();
+    Ok(match (args.done, &args.covered) {
+        (Some(n), _) => {
+            let last = driven_until(doc, n, &args.plan)?;
+            let mut covered = vec![false; grid.len()];
+            if let Some(last) = last {
+                for &k in cover_idx.iter().filter(|&&k| k <= last) {
+                    covered[grid.index(doc.path[k])] = true;
+                }
+            }
+            let next = last.map_or(0, |k| k + 1);
+            (
+                covered,
+                Some(last.map_or(doc.start, |k| doc.path[k])),
+                &doc.path[next..],
+            )
+        }
+        (None, Some(file)) => {
+            let planned = read_planned(file, ZoneKind::Covered, prepared)
+                .with_context(|| format!("{}: --covered", args.plan.display()))?;
+            (planned.as_slice().to_vec(), None, &doc.path[..])
+        }
+        (None, None) => {
+            bail!("give --done N or --covered FILE (expected what of the plan is done)")
+        }
+    })
+}
+
+/// Where the robot is now: `--pose`, `--at`, else where it stopped.
+fn where_now(
+    args: &ResumeArgs,
+    prepared: &robot::Prepared,
+    zones: &Zones,
+    stopped: Option<Cell>,
+    map: &Path,
+) -> Result<Cell> {
+    Ok(match (args.pose, args.at, stopped) {
+        (Some((x, y)), _, _) => {
+            pose_cell(prepared, zones, x, y, "--pose", &map.display().to_string())?
+        }
+        (None, Some(c), _) => c,
+        (None, None, Some(c)) => c,
+        (None, None, None) => bail!(
+            "{}: with --covered, give where the robot is now (expected --pose X,Y or --at ROW,COL)",
+            args.plan.display()
+        ),
+    })
+}
+
+/// The plan's options, its way home now a way to its start, and `--effort`.
+fn options(args: &ResumeArgs, doc: &PlanDocument) -> PlanOptions {
+    let mut opts: PlanOptions = doc.options.clone();
+    if opts.return_home {
+        opts.return_home = false;
+        opts.end = Some(doc.start);
+    }
+    if let Some(e) = args.effort {
+        opts.effort = e;
+    }
+    opts
 }
 
 /// The plan document, or one line saying why it is not one.

@@ -10,7 +10,7 @@ use boustro::output::{
     TeamDocument, path_geojson, plan_waypoints, ros_path_yaml, team_png, team_svg, waypoints_csv,
 };
 use boustro::team::{TeamOptions, TeamPlan, plan_team, spread_starts};
-use boustro::{Grid, PlanOptions, Zones};
+use boustro::{Cell, Grid, PlanOptions, Zones};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -76,63 +76,10 @@ fn refuse_unsupported(args: &PlanArgs) -> Result<()> {
 }
 
 pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
-    if args.maps.len() != 1 {
-        bail!(
-            "--robots plans one map, but {} are given (expected a single map)",
-            args.maps.len()
-        );
-    }
-    if k == 0 {
-        bail!("--robots 0 (expected at least 1 robot)");
-    }
-    refuse_unsupported(&args)?;
-    for (flag, n) in [
-        ("--start", args.start.len()),
-        ("--start-pose", args.zones.start_pose.len()),
-    ] {
-        if n != 0 && n != k {
-            let times = if n == 1 {
-                "once".to_string()
-            } else {
-                format!("{n} times")
-            };
-            bail!(
-                "--robots {k} but {flag} is given {times} (expected {flag} once per robot, {k} times, or not at all for spread starts)"
-            );
-        }
-    }
-    check_planner(&args.planning.planner)?;
+    check_team_args(&args, k)?;
     let map = &args.maps[0];
     let per_robot = robot_outputs(&args, k);
-    let single: Vec<(&str, &Path)> = [
-        ("--json", args.json.as_deref()),
-        ("--svg", args.svg.as_deref()),
-        ("--html", args.html.as_deref()),
-        ("--png", args.robot.png.as_deref()),
-        ("--export-grid", args.robot.export_grid.as_deref()),
-    ]
-    .into_iter()
-    .filter_map(|(f, p)| p.map(|p| (f, p)))
-    .collect();
-    for (_, p) in &single {
-        files::check_writable(p)?;
-    }
-    for (_, ps) in &per_robot {
-        for p in ps {
-            files::check_writable(p)?;
-        }
-    }
-    // no output may overwrite an input or another output
-    let mut inputs = args.robot.inputs_of(map);
-    inputs.extend(args.zones.inputs());
-    let mut outputs: Vec<files::Role<'_>> =
-        single.iter().map(|(f, p)| (f.to_string(), *p)).collect();
-    for (flag, ps) in &per_robot {
-        for (i, p) in ps.iter().enumerate() {
-            outputs.push((format!("{flag} (robot {i})"), p.as_path()));
-        }
-    }
-    files::check_outputs(&inputs, &[], outputs)?;
+    check_team_files(&args, map, &per_robot)?;
 
     let t0 = Instant::now();
     let prepared = robot::prepare(map, &args.robot, args.planning.max_cells)?;
@@ -149,21 +96,7 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
         end: None,
     };
     let spread = args.start.is_empty() && args.zones.start_pose.is_empty();
-    let starts = if !args.start.is_empty() {
-        args.start.clone()
-    } else if !args.zones.start_pose.is_empty() {
-        let mut v = Vec::new();
-        for (i, &(x, y)) in args.zones.start_pose.iter().enumerate() {
-            v.push(
-                zones::pose_cell(&prepared, &zones, x, y, "--start-pose", &label)
-                    .with_context(|| format!("robot {i}"))?,
-            );
-        }
-        v
-    } else {
-        let passable = zones.passable(grid);
-        spread_starts(&passable, k, plan_opts.connectivity).with_context(|| label.clone())?
-    };
+    let starts = team_starts(&args, k, &prepared, &zones, &label, &plan_opts)?;
     let opts = TeamOptions {
         plan: plan_opts,
         planner: args.planning.planner.clone(),
@@ -197,6 +130,102 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
         eprintln!("boustro: warning: {}: {}", map.display(), v.summary());
     }
     Ok(())
+}
+
+/// Refuse before reading the map what a team cannot take: other than one map, no
+/// robots, a single robot's options, starts given neither once per robot nor not at
+/// all, an unknown planner.
+fn check_team_args(args: &PlanArgs, k: usize) -> Result<()> {
+    if args.maps.len() != 1 {
+        bail!(
+            "--robots plans one map, but {} are given (expected a single map)",
+            args.maps.len()
+        );
+    }
+    if k == 0 {
+        bail!("--robots 0 (expected at least 1 robot)");
+    }
+    refuse_unsupported(args)?;
+    for (flag, n) in [
+        ("--start", args.start.len()),
+        ("--start-pose", args.zones.start_pose.len()),
+    ] {
+        if n != 0 && n != k {
+            let times = if n == 1 {
+                "once".to_string()
+            } else {
+                format!("{n} times")
+            };
+            bail!(
+                "--robots {k} but {flag} is given {times} (expected {flag} once per robot, {k} times, or not at all for spread starts)"
+            );
+        }
+    }
+    check_planner(&args.planning.planner)
+}
+
+/// Every output's folder must be writable, and no output may overwrite an input or
+/// another output (the team's files and each robot's).
+fn check_team_files(
+    args: &PlanArgs,
+    map: &Path,
+    per_robot: &[(&'static str, Vec<PathBuf>)],
+) -> Result<()> {
+    let single: Vec<(&str, &Path)> = [
+        ("--json", args.json.as_deref()),
+        ("--svg", args.svg.as_deref()),
+        ("--html", args.html.as_deref()),
+        ("--png", args.robot.png.as_deref()),
+        ("--export-grid", args.robot.export_grid.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(f, p)| p.map(|p| (f, p)))
+    .collect();
+    for (_, p) in &single {
+        files::check_writable(p)?;
+    }
+    for (_, ps) in per_robot {
+        for p in ps {
+            files::check_writable(p)?;
+        }
+    }
+    let mut inputs = args.robot.inputs_of(map);
+    inputs.extend(args.zones.inputs());
+    let mut outputs: Vec<files::Role<'_>> =
+        single.iter().map(|(f, p)| (f.to_string(), *p)).collect();
+    for (flag, ps) in per_robot {
+        for (i, p) in ps.iter().enumerate() {
+            outputs.push((format!("{flag} (robot {i})"), p.as_path()));
+        }
+    }
+    files::check_outputs(&inputs, &[], outputs)
+}
+
+/// The robots' starts: `--start`, else `--start-pose` (each onto its planned cell), else
+/// `k` starts spread over the passable map.
+fn team_starts(
+    args: &PlanArgs,
+    k: usize,
+    prepared: &robot::Prepared,
+    zones: &Zones,
+    label: &str,
+    plan_opts: &PlanOptions,
+) -> Result<Vec<Cell>> {
+    Ok(if !args.start.is_empty() {
+        args.start.clone()
+    } else if !args.zones.start_pose.is_empty() {
+        let mut v = Vec::new();
+        for (i, &(x, y)) in args.zones.start_pose.iter().enumerate() {
+            v.push(
+                zones::pose_cell(prepared, zones, x, y, "--start-pose", label)
+                    .with_context(|| format!("robot {i}"))?,
+            );
+        }
+        v
+    } else {
+        let passable = zones.passable(prepared.grid());
+        spread_starts(&passable, k, plan_opts.connectivity).with_context(|| label.to_string())?
+    })
 }
 
 fn write_outputs(

@@ -59,14 +59,7 @@ impl ZoneArgs {
     /// Read the zone files onto the planned grid of `p`.
     pub fn zones(&self, p: &Prepared) -> Result<Zones> {
         let read = |path: &Path, kind: ZoneKind| -> Result<Vec<bool>> {
-            let fine = load_zone(
-                path,
-                kind,
-                p.fine.grid.rows(),
-                p.fine.grid.cols(),
-                p.fine.meta.as_ref(),
-            )?;
-            Ok(on_planned(&fine, kind, p).as_slice().to_vec())
+            Ok(read_planned(path, kind, p)?.as_slice().to_vec())
         };
         let region = match &self.region {
             Some(path) => {
@@ -132,12 +125,20 @@ impl ZoneArgs {
     }
 }
 
-/// The mask on the planned grid: the same cells without a reduction.
-fn on_planned(fine: &CellMask, kind: ZoneKind, p: &Prepared) -> CellMask {
-    match &p.reduced {
+/// A zone file of `kind` read on the map of `p` and put onto its planned grid (the same
+/// cells without a reduction).
+pub(crate) fn read_planned(path: &Path, kind: ZoneKind, p: &Prepared) -> Result<CellMask> {
+    let fine = load_zone(
+        path,
+        kind,
+        p.fine.grid.rows(),
+        p.fine.grid.cols(),
+        p.fine.meta.as_ref(),
+    )?;
+    Ok(match &p.reduced {
         Some(r) => fine.on_planned(kind, r),
-        None => fine.clone(),
-    }
+        None => fine,
+    })
 }
 
 /// `X,Y` in metres.
