@@ -96,126 +96,179 @@ pub(crate) fn quick(
     search: &mut Search,
     walks: &mut Vec<Vec<Cell>>,
 ) {
-    let n = board.targets;
-    let rooms = (n <= QUICK_KICKS_UPTO)
-        .then(|| greedy::Rooms::new(board, s))
-        .flatten();
-    let mut built: Vec<Vec<usize>> = KNOBS[..2]
-        .iter()
-        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
-        .collect();
-    if rooms.is_some() {
-        built.extend(
-            KNOBS[3..]
-                .iter()
-                .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
-        );
-    }
-    let closed = opts.return_home || opts.end.is_some();
     let base = tsp::Params {
         // long moves pay where the kicks follow them; a descent alone does better with
         // short ones
         window: QUICK_WINDOW,
         ..tsp::Params::default()
     };
-    let mut m = tsp::Metric::new(board, &base);
-    // on small maps every construction gets a descent first, and the shortest after it
-    // goes on (which construction descends best is not the shortest one before)
-    let descend_all = n <= QUICK_KICKS_UPTO;
-    let mut pool: Vec<(i64, Vec<u32>)> = built
-        .iter()
-        .map(|w| {
-            let mut ids = order_of(board, &m, w, opts, false);
-            if descend_all {
-                tsp::improve(&mut m, &mut ids, closed, &base, 0);
-            }
-            (tsp::objective(&mut m, &ids, 0), ids)
-        })
-        .collect();
-    for w in built {
-        walks.push(finish(board, w, s, opts, search, false));
+    let mut q = Quick {
+        board,
+        s,
+        opts,
+        closed: opts.return_home || opts.end.is_some(),
+        base,
+        m: tsp::Metric::new(board, &base),
+    };
+    let Some(mut ids) = q.constructions(hint, search, walks) else {
+        return;
+    };
+    q.length_search(&mut ids);
+    let shortest = q.walk(&ids, search);
+    q.low_turn_walks(ids, shortest, reference, search, walks);
+}
+
+/// What the steps of [`quick`] share: the board, the start, the options, whether orders
+/// are closed, the local search's parameters and the neighbour table.
+struct Quick<'b> {
+    board: &'b Board,
+    s: usize,
+    opts: &'b TourOptions,
+    closed: bool,
+    base: tsp::Params,
+    m: tsp::Metric<'b>,
+}
+
+impl Quick<'_> {
+    /// The walk through an order.
+    fn walk(&self, ids: &[u32], search: &mut Search) -> Vec<Cell> {
+        walk_of(self.board, &self.m, ids, self.s, self.opts, search, false)
     }
-    // the hint's order, improved like the constructions (it is no walk: it jumps)
-    if let Some(h) = hint {
-        let mut ids = order_of(board, &m, &h, opts, false);
-        if descend_all {
-            tsp::improve(&mut m, &mut ids, closed, &base, 0);
+
+    /// The greedy constructions (and the hint's order) as candidates, each descended
+    /// first on small maps; returns the shortest order (ties to the earlier).
+    fn constructions(
+        &mut self,
+        hint: Option<Vec<usize>>,
+        search: &mut Search,
+        walks: &mut Vec<Vec<Cell>>,
+    ) -> Option<Vec<u32>> {
+        let (board, s, opts) = (self.board, self.s, self.opts);
+        let small = board.targets <= QUICK_KICKS_UPTO;
+        let rooms = small.then(|| greedy::Rooms::new(board, s)).flatten();
+        let mut built: Vec<Vec<usize>> = KNOBS[..2]
+            .iter()
+            .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
+            .collect();
+        if rooms.is_some() {
+            built.extend(
+                KNOBS[3..]
+                    .iter()
+                    .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
+            );
         }
-        walks.push(walk_of(board, &m, &ids, s, opts, search, false));
-        pool.push((tsp::objective(&mut m, &ids, 0), ids));
+        // on small maps every construction gets a descent first, and the shortest after
+        // it goes on (which construction descends best is not the shortest one before)
+        let mut pool: Vec<(i64, Vec<u32>)> =
+            built.iter().map(|w| self.descended(w, small)).collect();
+        for w in built {
+            walks.push(finish(board, w, s, opts, search, false));
+        }
+        // the hint's order, improved like the constructions (it is no walk: it jumps)
+        if let Some(h) = hint {
+            let (objective, ids) = self.descended(&h, small);
+            walks.push(self.walk(&ids, search));
+            pool.push((objective, ids));
+        }
+        let k = (0..pool.len()).min_by_key(|&k| (pool[k].0, k))?;
+        Some(pool.swap_remove(k).1)
     }
-    // the shortest construction (ties to the earlier)
-    let Some(k) = (0..pool.len()).min_by_key(|&k| (pool[k].0, k)) else {
-        return;
-    };
-    let (_, mut ids) = pool.swap_remove(k);
-    let small = n <= QUICK_KICKS_UPTO;
-    let kicks = if small {
-        kicks_for(n, QUICK_KICKS)
-    } else if n <= QUICK_FEW_KICKS_UPTO {
-        (n as f64 * QUICK_FEW_KICKS) as usize
-    } else {
-        // large maps: a descent with short moves first (cheap, and it ends shorter than
-        // one with long moves), then the long moves and a few kicks
-        let short = tsp::Params {
-            window: QUICK_WINDOW_LARGE,
-            ..base
+
+    /// The first-visit order of `walk`, descended if `descend`, and its length.
+    fn descended(&mut self, walk: &[usize], descend: bool) -> (i64, Vec<u32>) {
+        let mut ids = order_of(self.board, &self.m, walk, self.opts, false);
+        if descend {
+            tsp::improve(&mut self.m, &mut ids, self.closed, &self.base, 0);
+        }
+        (tsp::objective(&mut self.m, &ids, 0), ids)
+    }
+
+    /// The length search by the size of the map: kicks a cell by size, and above
+    /// [`QUICK_FEW_KICKS_UPTO`] cells a descent with short moves first.
+    fn length_search(&mut self, ids: &mut [u32]) {
+        let n = self.board.targets;
+        let kicks = if n <= QUICK_KICKS_UPTO {
+            kicks_for(n, QUICK_KICKS)
+        } else if n <= QUICK_FEW_KICKS_UPTO {
+            (n as f64 * QUICK_FEW_KICKS) as usize
+        } else {
+            // large maps: a descent with short moves first (cheap, and it ends shorter
+            // than one with long moves), then the long moves and a few kicks
+            let short = tsp::Params {
+                window: QUICK_WINDOW_LARGE,
+                ..self.base
+            };
+            tsp::improve(&mut self.m, ids, self.closed, &short, 0);
+            (n as f64 * QUICK_LARGE_KICKS) as usize
         };
-        tsp::improve(&mut m, &mut ids, closed, &short, 0);
-        (n as f64 * QUICK_LARGE_KICKS) as usize
-    };
-    tsp::improve(&mut m, &mut ids, closed, &base, kicks);
-    let shortest = walk_of(board, &m, &ids, s, opts, search, false);
-    // with the 5 % rule (turn weight 0) and the reference's turns to beat: the low-turn
-    // descents go only as far as the first walk that beats them (any later one is
-    // longer), and not at all when no descent could (more than twice its turns)
-    let to_beat = reference
-        .filter(|_| opts.turn_weight == 0.0)
-        .map(|r| r.turns);
-    let (length, turns) = score(&shortest);
-    let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
-    let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
-    walks.push(shortest);
-    if !small || beaten(turns) {
-        return;
+        tsp::improve(&mut self.m, ids, self.closed, &self.base, kicks);
     }
-    let descents: &[u32] = if to_beat.is_some() {
-        &[MID_TURN, DEFAULT_TURN]
-    } else {
-        &[DEFAULT_TURN]
-    };
-    if !hopeless {
+
+    /// The shortest walk (order `ids`) and, up to [`QUICK_KICKS_UPTO`] cells, the
+    /// low-turn walks: with the 5 % rule (turn weight 0) and the reference's turns to
+    /// beat, only as far as the first walk that beats them (any later one is longer),
+    /// the length-side descents not at all when none could (more than
+    /// [`HOPELESS_TURNS`] times its turns), and last the reference's own order.
+    fn low_turn_walks(
+        &mut self,
+        mut ids: Vec<u32>,
+        shortest: Vec<Cell>,
+        reference: Option<Reference<'_>>,
+        search: &mut Search,
+        walks: &mut Vec<Vec<Cell>>,
+    ) {
+        let to_beat = reference
+            .filter(|_| self.opts.turn_weight == 0.0)
+            .map(|r| r.turns);
+        let (length, turns) = score(&shortest);
+        let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
+        let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
+        walks.push(shortest);
+        if self.board.targets > QUICK_KICKS_UPTO || beaten(turns) {
+            return;
+        }
+        let descents: &[u32] = match (to_beat, hopeless) {
+            (Some(_), true) => &[],
+            (Some(_), false) => &[MID_TURN, DEFAULT_TURN],
+            (None, _) => &[DEFAULT_TURN],
+        };
         for &turn in descents {
             let low = tsp::Params {
                 turn,
                 turn_links: true,
-                ..base
+                ..self.base
             };
-            tsp::improve(&mut m, &mut ids, closed, &low, 0);
-            let w = walk_of(board, &m, &ids, s, opts, search, false);
+            tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
+            let w = self.walk(&ids, search);
             let done = beaten(score(&w).1);
             walks.push(w);
             if done {
                 return;
             }
         }
+        // still none: the reference's own order, its waste removed at a turn cost that
+        // keeps its few turns, when it is near enough to the shortest for that to come
+        // within the 5 % rule
+        let Some(r) = reference
+            .filter(|r| to_beat.is_some() && !r.walk.is_empty() && r.length <= REF_REACH * length)
+        else {
+            return;
+        };
+        let mut rids = order_of(
+            self.board,
+            &self.m,
+            &hint_walk(self.board, r.walk, self.s),
+            self.opts,
+            false,
+        );
+        let keep = tsp::Params {
+            turn: REF_TURN,
+            turn_links: true,
+            ..self.base
+        };
+        tsp::improve(&mut self.m, &mut rids, self.closed, &keep, 0);
+        walks.push(self.walk(&rids, search));
     }
-    // still none: the reference's own order, its waste removed at a turn cost that keeps
-    // its few turns, when it is near enough to the shortest for that to come within
-    // the 5 % rule
-    let Some(r) = reference
-        .filter(|r| to_beat.is_some() && !r.walk.is_empty() && r.length <= REF_REACH * length)
-    else {
-        return;
-    };
-    let mut rids = order_of(board, &m, &hint_walk(board, r.walk, s), opts, false);
-    let keep = tsp::Params {
-        turn: REF_TURN,
-        turn_links: true,
-        ..base
-    };
-    tsp::improve(&mut m, &mut rids, closed, &keep, 0);
-    walks.push(walk_of(board, &m, &rids, s, opts, search, false));
 }
 
 /// Turn cost (step-cost units) of [`quick`]'s first low-turn descent when there are
