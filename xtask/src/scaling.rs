@@ -420,7 +420,8 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                 d,
                 "Its default effort (`normal`) sets the budget by the map's size: the shortest \
                  greedy walk improved for length by 2-opt and Or-opt with half a kick a cell \
-                 and a low-turn descent up to 20 000 reachable cells, with a tenth of a kick a \
+                 and low-turn descents (up to the first walk with fewer turns than \
+                 `paper`'s) up to 20 000 reachable cells, with a tenth of a kick a \
                  cell up to 200 000, and up to 8 000 000 with a descent by short moves first \
                  and a fiftieth of a kick a cell after it; greedy walks only beyond (then it \
                  is `--effort fast`).\n"
