@@ -98,6 +98,6 @@ pub use load::{
     load_ros_from_bytes,
 };
 pub use meta::MapMeta;
-pub use prepare::{PoseError, PrepareOptions, Prepared, pose_cell, prepare};
+pub use prepare::{PoseError, PrepareOptions, Prepared, pose_cell, prepare, prepare_loaded};
 pub use reduce::{PartialCells, ReduceOptions, Reduced, reduce};
 pub use start::start_in_largest_area;

@@ -242,6 +242,30 @@ fn frame_for(fine: &LoadedMap, path: &Path, what: &str) -> Result<MapMeta, LoadE
 /// ```
 pub fn prepare(path: &Path, opts: &PrepareOptions) -> Result<Prepared, LoadError> {
     let fine = load(path, &opts.load_options())?;
+    prepare_loaded(fine, path, opts)
+}
+
+/// [`prepare`] for a map already read (from a ROS message, say): the options checked
+/// against it and the reduction made; `path` names the map in messages. The options
+/// that only steer reading (`format`, `unknown`, `max_cells`) are not used.
+///
+/// ```
+/// use boustro_io::{load, prepare_loaded, LoadOptions, PrepareOptions};
+/// let dir = std::env::temp_dir().join(format!("boustro-io-loaded-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir).unwrap();
+/// let path = dir.join("room.txt");
+/// std::fs::write(&path, "....\n....\n").unwrap();
+/// let fine = load(&path, &LoadOptions::default()).unwrap();
+/// let opts = PrepareOptions { tool_cells: Some(2), ..Default::default() };
+/// let p = prepare_loaded(fine, &path, &opts).unwrap();
+/// assert_eq!((p.grid().rows(), p.grid().cols()), (1, 2));
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// ```
+pub fn prepare_loaded(
+    fine: LoadedMap,
+    path: &Path,
+    opts: &PrepareOptions,
+) -> Result<Prepared, LoadError> {
     if fine.format == Format::Ros {
         if opts.resolution_m.is_some() {
             return Err(LoadError::BadOption(format!(

@@ -4,12 +4,12 @@
 //! `boustro_io::prepare`.
 
 use crate::msg::OccupancyGrid;
-use boustro::robot::reduce::{inflate_cells_for, tool_cells_for};
 use boustro::robot::{
-    CellCounts, Format, LoadError, LoadedMap, MapMeta, PartialCells, Prepared, ReduceOptions,
-    UnknownCells, reduce,
+    CellCounts, Format, LoadError, LoadedMap, MapMeta, PartialCells, PrepareOptions, Prepared,
+    UnknownCells, prepare_loaded,
 };
 use boustro::{Cell, Grid};
+use std::path::Path;
 
 /// How occupancy values become free, occupied and unknown cells. An OccupancyGrid
 /// carries occupancy `p` in percent (`-1` unknown); as in the YAML loader, a cell is
@@ -176,9 +176,9 @@ pub struct Reduction {
     pub partial_cells: Option<PartialCells>,
 }
 
-/// The map ready to plan on, reduced as `boustro_io::prepare` reduces a ROS map for the
-/// same options: a reduction when a tool size, inflation or partial-cells rule is given,
-/// with the tool's cells and the inflation's from the library's own rules.
+/// The map ready to plan on, by `boustro_io::prepare_loaded` (what `boustro plan` does
+/// after reading a map): a reduction when a tool size, inflation or partial-cells rule
+/// is given.
 ///
 /// ```
 /// use boustro_ros::map::{loaded_map, prepared, Reduction, Thresholds};
@@ -191,28 +191,11 @@ pub struct Reduction {
 /// assert_eq!(prepared(map, &r).unwrap().grid().to_ascii(), "..\n");
 /// ```
 pub fn prepared(fine: LoadedMap, r: &Reduction) -> Result<Prepared, MapError> {
-    let res = fine.meta.map_or(1.0, |m| m.resolution_m);
-    let tool_cells = match r.tool_size_m {
-        Some(m) => Some(tool_cells_for(m, res)?),
-        None => None,
+    let opts = PrepareOptions {
+        tool_size_m: r.tool_size_m,
+        inflate_m: r.inflate_m,
+        partial_cells: r.partial_cells,
+        ..Default::default()
     };
-    let inflate_cells = match r.inflate_m {
-        Some(m) => inflate_cells_for(m, res)?,
-        None => 0,
-    };
-    let reduced = if tool_cells.is_some() || inflate_cells > 0 || r.partial_cells.is_some() {
-        let ro = ReduceOptions {
-            tool_cells: tool_cells.unwrap_or(1),
-            partial: r.partial_cells.unwrap_or(PartialCells::All),
-            inflate_cells,
-        };
-        Some(reduce(&fine.grid, fine.meta.as_ref(), &ro)?)
-    } else {
-        None
-    };
-    Ok(Prepared {
-        fine,
-        reduced,
-        tool_m: r.tool_size_m,
-    })
+    Ok(prepare_loaded(fine, Path::new("/map"), &opts)?)
 }
