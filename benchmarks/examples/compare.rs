@@ -1014,7 +1014,7 @@ fn curve_section(w: &mut String, rows: &[CurveRow]) {
     let _ = writeln!(w, "## Trading length for turns (`--turn-weight W`)\n");
     let _ = writeln!(
         w,
-        "`best` minimises `length + W x turns` over its candidate walks (W in cell lengths per turn; with W = 0 it takes the shortest walk, or one with fewer turns than `paper`'s if that is at most 5 % longer). The candidates do not depend on W, so among W > 0 a larger W never gives more turns (W = 0 is the 5 % rule, which can give fewer turns than a small W). First map of each family, length / LB and turns:\n"
+        "`best` minimises `length + W x turns` over its candidate walks (W in cell lengths per turn; with W = 0 it takes the shortest walk, or one with fewer turns than `paper`'s if that is at most 5 % longer). The candidates are the same for every W > 0, so among W > 0 a larger W never gives more turns (W = 0 is the 5 % rule, whose low-turn search stops at the first walk with fewer turns than `paper`'s, and can give fewer turns than a small W). First map of each family, length / LB and turns:\n"
     );
     let mut head = String::from("| map |");
     let mut rule = String::from("|---|");

@@ -157,8 +157,9 @@ pub(crate) struct PlanningArgs {
     pub turn_weight: f64,
     /// For `--planner best`: work spent improving the walk, by work done, never by the
     /// clock. `fast`: greedy walks only (about linear time); `normal`: a length descent
-    /// (2-opt, Or-opt) with kicks up to 200 000 cells and a low-turn descent up to 20 000,
-    /// greedy walks only above 8 000 000 cells; `thorough`: the full search (several
+    /// (2-opt, Or-opt) with kicks (fewer a cell on larger maps) and, up to 20 000 cells,
+    /// low-turn descents up to the first walk with fewer turns than paper's; greedy walks
+    /// only above 8 000 000 cells; `thorough`: the full search (several
     /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     pub effort: Effort,

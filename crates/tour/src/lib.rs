@@ -241,20 +241,26 @@ pub struct Reference<'a> {
 /// walk with fewer turns than the paper's may be and still be preferred.
 const TURN_SLACK: f64 = 0.05;
 
-/// Every candidate walk (as cells, with the return home if asked).
+/// Every candidate walk (as cells, with the return home if asked), by the budget of
+/// `opts.effort` ([`Effort`]); [`choose`] decides between them with the user's
+/// `turn_weight`.
 ///
-/// Constructions (greedy cover walks, row sweeps, and column sweeps on the transposed
-/// map) are improved by a local descent on their first-visit order (all of them for the
-/// length variant on the full budget); the best of them under `length + turn * turns`
-/// then gets iterated local search. This runs once per turn cost (about 0, 0.5 and 2
-/// length units per turn), then the continuations fill in between; [`choose`] decides
-/// between the results with the user's `turn_weight`.
+/// - `thorough`: constructions (greedy cover walks, row sweeps, and column sweeps on
+///   the transposed map) are improved by a local descent on their first-visit order;
+///   the best of them under `length + turn * turns` then gets iterated local search,
+///   once per turn cost (about 0, 0.5 and 2 length units per turn), and continuations
+///   fill in between (bisecting the turn cost where one crosses the reference's turns).
+/// - `normal` (the default): the greedy constructions, the shortest improved for length
+///   by 2-opt, Or-opt and kicks, then on maps up to 20 000 cells low-turn descents;
+///   with `turn_weight` 0 and a `reference`, these stop at the first walk with fewer
+///   turns than the reference's, and where none has, the reference's own walk is
+///   descended keeping its turns few.
+/// - `fast`: the greedy walks alone.
 ///
 /// `cover` says which cells the walk may enter and which it covers (the others are
 /// crossed in transit only), and may give a first-visit order to improve on;
-/// `opts.end`, if given, must be one of `cover.reach`. `reference`, a walk
-/// to find fewer turns than (the engine bisects its turn cost where a continuation
-/// crosses the reference's turn count).
+/// `opts.end`, if given, must be one of `cover.reach`. `reference`: a walk to find
+/// fewer turns than (Boustro's facade passes the paper's).
 ///
 /// ```
 /// use boustro_grid::{Cell, Grid, components::reachable};
