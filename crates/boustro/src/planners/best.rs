@@ -97,6 +97,8 @@ impl Best {
             hint,
         };
         let mut walks = candidates(grid, &cover, start, &tour, Some(reference));
+        // choose reads only the length and turns; the paper's walk itself joins the
+        // candidates (moved, so the reference no longer borrows it)
         let reference = Reference {
             walk: &[],
             ..reference
