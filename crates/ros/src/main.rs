@@ -8,9 +8,9 @@ use boustro::{Connectivity, Effort};
 use boustro_ros::map::{Thresholds, loaded_map};
 use boustro_ros::msg::{
     ComputeCoveragePathRequest, ComputeCoveragePathResponse, CycloneFramed, MultiArrayDimension,
-    MultiArrayLayout, OccupancyGrid, Path, UInt8MultiArray,
+    MultiArrayLayout, OccupancyGrid, Path, PoseWithCovarianceStamped, UInt8MultiArray,
 };
-use boustro_ros::plan::{Defaults, respond};
+use boustro_ros::plan::{Defaults, StartPose, respond};
 use clap::{Parser, ValueEnum};
 use ros2_client::qos::{Durability, History};
 use ros2_client::{
@@ -61,6 +61,11 @@ struct Args {
     /// The service name.
     #[arg(long, default_value = "/compute_coverage_path")]
     service: String,
+    /// The initial pose topic (geometry_msgs/PoseWithCovarianceStamped, as RViz's "2D Pose
+    /// Estimate" publishes it): the latest pose, in the map frame, is the start of requests
+    /// without use_start and of --plan-on-map plans.
+    #[arg(long, default_value = "/initialpose")]
+    initialpose_topic: String,
     /// Also plan (default start and options) as soon as a map arrives, and publish it.
     #[arg(long)]
     plan_on_map: bool,
@@ -186,11 +191,13 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
         },
         frame_id: "map".to_string(),
         map_topic: args.map_topic.clone(),
+        start: None,
     };
-    let (map_name, path_name, service_name) = (
+    let (map_name, path_name, service_name, pose_name) = (
         name(&args.map_topic)?,
         name(&args.path_topic)?,
         name(&args.service)?,
+        name(&args.initialpose_topic)?,
     );
     let kinds_name = name(&format!("{}/kinds", args.path_topic.trim_end_matches('/')))?;
 
@@ -228,6 +235,22 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
     let map_sub = node
         .create_subscription::<OccupancyGrid>(&map_topic, Some(latched.clone()))
         .map_err(|e| dds("the map subscription", &e))?;
+    // RViz's "2D Pose Estimate" tool (rviz_default_plugins' InitialPoseTool) publishes
+    // with rclcpp::QoS(5): reliable, volatile, keep last 5; only the latest pose counts here
+    let pose_qos = QosProfile::publisher_default()
+        .reliability_reliable(ros2_client::qos::WhenFull::DEFAULT)
+        .durability(Durability::Volatile)
+        .history(History::KeepLast { depth: 1 });
+    let pose_topic = node
+        .create_topic(
+            &pose_name,
+            MessageTypeName::new("geometry_msgs", "PoseWithCovarianceStamped"),
+            &pose_qos,
+        )
+        .map_err(|e| dds("the initial pose topic", &e))?;
+    let pose_sub = node
+        .create_subscription::<PoseWithCovarianceStamped>(&pose_topic, Some(pose_qos.clone()))
+        .map_err(|e| dds("the initial pose subscription", &e))?;
     let path_topic = node
         .create_topic(
             &path_name,
@@ -292,10 +315,11 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
         })
         .map_err(|e| dds("the reply writer", &e))?;
     eprintln!(
-        "boustro-ros-node: map {}, service {}, path {} (+ /kinds){}",
+        "boustro-ros-node: map {}, service {}, path {} (+ /kinds), initial pose {}{}",
         args.map_topic,
         args.service,
         args.path_topic,
+        args.initialpose_topic,
         if args.plan_on_map {
             ", planning on every map"
         } else {
@@ -349,6 +373,38 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
                     break;
                 }
             }
+        }
+        let mut pose: Option<PoseWithCovarianceStamped> = None;
+        loop {
+            match pose_sub.take() {
+                Ok(Some((p, _))) => pose = Some(p),
+                Ok(None) => break,
+                Err(e) => {
+                    eprintln!("boustro-ros-node: an initial pose that cannot be read ({e:?})");
+                    break;
+                }
+            }
+        }
+        if let Some(p) = pose {
+            busy = true;
+            let s = StartPose {
+                x: p.pose.pose.position.x,
+                y: p.pose.pose.position.y,
+                frame_id: p.header.frame_id.clone(),
+                topic: args.initialpose_topic.clone(),
+            };
+            if s.in_frame(&defaults.frame_id) {
+                eprintln!(
+                    "boustro-ros-node: {}: start {},{} for requests without use_start",
+                    s.topic, s.x, s.y
+                );
+            } else {
+                eprintln!(
+                    "boustro-ros-node: {}: a pose in frame {:?}, not the map's {:?}: requests without use_start get an error until a pose in the map frame arrives",
+                    s.topic, s.frame_id, defaults.frame_id
+                );
+            }
+            defaults.start = Some(s);
         }
         if let Some(m) = latest {
             busy = true;

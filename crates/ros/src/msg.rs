@@ -1,7 +1,8 @@
 //! The ROS 2 messages the node speaks, as serde structs whose field order is the order of
 //! the `.msg` definitions (the CDR encoding is the fields in order, so the order is the
 //! wire format): `builtin_interfaces/Time`, `std_msgs/Header`, `geometry_msgs/Point`,
-//! `Point32`, `Quaternion`, `Pose`, `PoseStamped`, `Polygon`, `nav_msgs/MapMetaData`,
+//! `Point32`, `Quaternion`, `Pose`, `PoseStamped`, `PoseWithCovariance`,
+//! `PoseWithCovarianceStamped` (`/initialpose`), `Polygon`, `nav_msgs/MapMetaData`,
 //! `OccupancyGrid`, `Path`, `std_msgs/UInt8MultiArray`, and the node's own service
 //! `boustro_msgs/srv/ComputeCoveragePath` (`srv/ComputeCoveragePath.srv`).
 
@@ -111,6 +112,75 @@ pub struct PoseStamped {
     /// The pose.
     pub pose: Pose,
 }
+
+/// The row-major 6 x 6 covariance of `geometry_msgs/PoseWithCovariance` (x, y, z, and
+/// the rotations about x, y and z): a fixed-size array, so on the wire its 36 float64
+/// values without a length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Covariance(pub [f64; 36]);
+
+impl Default for Covariance {
+    fn default() -> Self {
+        Covariance([0.0; 36])
+    }
+}
+
+impl Serialize for Covariance {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeTuple;
+        let mut t = s.serialize_tuple(36)?;
+        for v in &self.0 {
+            t.serialize_element(v)?;
+        }
+        t.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Covariance {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Values;
+        impl<'de> serde::de::Visitor<'de> for Values {
+            type Value = Covariance;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("36 float64 values")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Covariance, A::Error> {
+                let mut c = [0.0; 36];
+                for (i, v) in c.iter_mut().enumerate() {
+                    *v = seq
+                        .next_element()?
+                        .ok_or_else(|| serde::de::Error::invalid_length(i, &self))?;
+                }
+                Ok(Covariance(c))
+            }
+        }
+        d.deserialize_tuple(36, Values)
+    }
+}
+
+/// `geometry_msgs/PoseWithCovariance`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovariance {
+    /// The pose.
+    pub pose: Pose,
+    /// Its uncertainty (ignored by the node).
+    pub covariance: Covariance,
+}
+
+/// `geometry_msgs/PoseWithCovarianceStamped`: what RViz's *2D Pose Estimate* tool
+/// publishes on `/initialpose`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseWithCovarianceStamped {
+    /// Frame and time.
+    pub header: Header,
+    /// The pose and its covariance.
+    pub pose: PoseWithCovariance,
+}
+
+impl Message for PoseWithCovarianceStamped {}
 
 /// `geometry_msgs/Polygon`: a closed ring given by its corners (the last corner joins the
 /// first; a ring given closed is accepted too).
@@ -265,4 +335,51 @@ pub struct CycloneFramed<T> {
     pub header: CycloneHeader,
     /// The request or response.
     pub body: T,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use byteorder::LittleEndian;
+    use rustdds::cdr_encoding::{from_bytes, to_vec};
+
+    fn read<T: for<'de> Deserialize<'de>>(b: &[u8]) -> Result<T, rustdds::cdr_encoding::Error> {
+        let (v, used) = from_bytes::<T, LittleEndian>(b)?;
+        assert_eq!(used, b.len(), "every byte read");
+        Ok(v)
+    }
+
+    /// The little-endian CDR of a `PoseWithCovarianceStamped`, laid out by hand from the
+    /// `.msg` definitions: Header (int32, uint32, string with its length and NUL), Pose
+    /// (7 float64, 8-aligned), then the 36 float64 of the covariance without a length.
+    #[test]
+    fn pose_with_covariance_stamped_reads_the_ros_layout() {
+        let mut b = Vec::new();
+        b.extend(7i32.to_le_bytes());
+        b.extend(9u32.to_le_bytes());
+        b.extend(4u32.to_le_bytes());
+        b.extend(b"map\0");
+        for v in [1.5f64, -2.25, 0.0, 0.0, 0.0, 0.5, 0.75] {
+            b.extend(v.to_le_bytes());
+        }
+        for i in 0..36 {
+            b.extend((i as f64 * 0.5).to_le_bytes());
+        }
+        assert_eq!(b.len(), 16 + 7 * 8 + 36 * 8);
+        let m: PoseWithCovarianceStamped = read(&b).unwrap();
+        assert_eq!(m.header.stamp, Time { sec: 7, nanosec: 9 });
+        assert_eq!(m.header.frame_id, "map");
+        assert_eq!(m.pose.pose.position.x, 1.5);
+        assert_eq!(m.pose.pose.position.y, -2.25);
+        assert_eq!(m.pose.pose.orientation.w, 0.75);
+        assert_eq!(m.pose.covariance.0[0], 0.0);
+        assert_eq!(m.pose.covariance.0[35], 17.5);
+        assert_eq!(
+            to_vec::<_, LittleEndian>(&m).unwrap(),
+            b,
+            "and back to the same bytes"
+        );
+        // too few covariance values: an error, not a panic
+        assert!(from_bytes::<PoseWithCovarianceStamped, LittleEndian>(&b[..b.len() - 8]).is_err());
+    }
 }

@@ -34,6 +34,33 @@ pub struct Defaults {
     pub frame_id: String,
     /// The map topic, naming the map in errors.
     pub map_topic: String,
+    /// The start of requests without `use_start`: the latest `/initialpose` (`None`: the
+    /// default start, the largest free area's first cell).
+    pub start: Option<StartPose>,
+}
+
+/// A start taken from a pose message (the latest `/initialpose`), for requests that do not
+/// give their own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StartPose {
+    /// x in the map frame, metres.
+    pub x: f64,
+    /// y in the map frame, metres.
+    pub y: f64,
+    /// The frame the message named (`header.frame_id`); empty: the map frame.
+    pub frame_id: String,
+    /// The topic it came from, naming it in errors.
+    pub topic: String,
+}
+
+impl StartPose {
+    /// Whether the pose is in the map frame `map_frame`: its frame is empty, or the same
+    /// name (a leading `/`, as in ROS 1 names, is ignored). There is no TF here, so a pose
+    /// in another frame cannot be transformed.
+    pub fn in_frame(&self, map_frame: &str) -> bool {
+        let f = self.frame_id.trim_start_matches('/');
+        f.is_empty() || f == map_frame.trim_start_matches('/')
+    }
 }
 
 impl Default for Defaults {
@@ -47,6 +74,7 @@ impl Default for Defaults {
             waypoints: WaypointMode::All,
             frame_id: "map".to_string(),
             map_topic: "/map".to_string(),
+            start: None,
         }
     }
 }
@@ -180,6 +208,25 @@ pub fn plan_request(
     };
     let start = if req.use_start {
         pose_cell(&p, &zones, req.start, "start", &place)?
+    } else if let Some(s) = &d.start {
+        if !s.in_frame(&d.frame_id) {
+            return Err(RequestError::Bad(format!(
+                "{}: the latest pose is in frame {:?}, not the map's frame {:?} (expected a pose in the map frame or with an empty frame_id: the node has no TF; or give the request's own start with use_start)",
+                s.topic, s.frame_id, d.frame_id
+            )));
+        }
+        let at = Point {
+            x: s.x,
+            y: s.y,
+            z: 0.0,
+        };
+        pose_cell(
+            &p,
+            &zones,
+            at,
+            &format!("start (the latest {})", s.topic),
+            &place,
+        )?
     } else {
         boustro::robot::start_in_largest_area(&allowed).ok_or_else(|| {
             RequestError::Bad(format!(
@@ -345,4 +392,128 @@ fn zones(
         keepout,
         stay_inside: req.stay_inside && !req.region.points.is_empty(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{Thresholds, loaded_map};
+    use crate::msg::OccupancyGrid;
+
+    /// A 6 x 4 free map at 1 m a cell, its origin at (0, 0).
+    fn free_map() -> LoadedMap {
+        let mut m = OccupancyGrid::default();
+        (m.info.width, m.info.height, m.info.resolution) = (6, 4, 1.0);
+        m.data = vec![0; 24];
+        loaded_map(&m, &Thresholds::default(), 1000).unwrap()
+    }
+
+    fn first_xy(r: &ComputeCoveragePathResponse) -> (f64, f64) {
+        let p = r.path.poses[0].pose.position;
+        (p.x, p.y)
+    }
+
+    fn at(x: f64, y: f64, frame: &str) -> Option<StartPose> {
+        Some(StartPose {
+            x,
+            y,
+            frame_id: frame.to_string(),
+            topic: "/initialpose".to_string(),
+        })
+    }
+
+    #[test]
+    fn the_latest_initial_pose_starts_requests_without_a_start() {
+        let map = free_map();
+        let req = ComputeCoveragePathRequest::default();
+        let plain = respond(Some(&map), &req, &Defaults::default());
+        assert!(plain.success, "{}", plain.message);
+        assert_ne!(
+            first_xy(&plain),
+            (4.5, 1.5),
+            "the default start is elsewhere"
+        );
+        for frame in ["map", "", "/map"] {
+            let d = Defaults {
+                start: at(4.2, 1.7, frame),
+                ..Defaults::default()
+            };
+            let r = respond(Some(&map), &req, &d);
+            assert!(r.success, "{frame:?}: {}", r.message);
+            assert_eq!(
+                first_xy(&r),
+                (4.5, 1.5),
+                "{frame:?}: the cell holding the pose"
+            );
+            // the same start as a request field
+            let own = ComputeCoveragePathRequest {
+                use_start: true,
+                start: Point {
+                    x: 4.2,
+                    y: 1.7,
+                    z: 0.0,
+                },
+                ..Default::default()
+            };
+            let poses = |r: &ComputeCoveragePathResponse| -> Vec<Pose> {
+                r.path.poses.iter().map(|p| p.pose).collect()
+            };
+            let mine = respond(Some(&map), &own, &Defaults::default());
+            assert_eq!(poses(&mine), poses(&r));
+            assert_eq!(mine.kinds, r.kinds);
+        }
+    }
+
+    #[test]
+    fn a_request_start_wins_over_the_initial_pose() {
+        let map = free_map();
+        let d = Defaults {
+            start: at(4.2, 1.7, "map"),
+            ..Defaults::default()
+        };
+        let req = ComputeCoveragePathRequest {
+            use_start: true,
+            start: Point {
+                x: 1.1,
+                y: 2.9,
+                z: 0.0,
+            },
+            ..Default::default()
+        };
+        let r = respond(Some(&map), &req, &d);
+        assert!(r.success, "{}", r.message);
+        assert_eq!(first_xy(&r), (1.5, 2.5));
+    }
+
+    #[test]
+    fn an_initial_pose_in_another_frame_or_off_the_map_is_an_error_result() {
+        let map = free_map();
+        let req = ComputeCoveragePathRequest::default();
+        let d = Defaults {
+            start: at(4.2, 1.7, "odom"),
+            ..Defaults::default()
+        };
+        let r = respond(Some(&map), &req, &d);
+        assert!(!r.success);
+        assert!(r.path.poses.is_empty());
+        assert!(
+            r.message.starts_with(
+                r#"/initialpose: the latest pose is in frame "odom", not the map's frame "map" (expected a pose in the map frame"#
+            ),
+            "{}",
+            r.message
+        );
+        let d = Defaults {
+            start: at(-60.0, 1.0, "map"),
+            ..Defaults::default()
+        };
+        let r = respond(Some(&map), &req, &d);
+        assert!(!r.success);
+        assert!(
+            r.message
+                .starts_with("/map: start (the latest /initialpose) -60,1 is off the map"),
+            "{}",
+            r.message
+        );
+    }
 }

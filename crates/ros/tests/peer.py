@@ -3,17 +3,21 @@ the ROS 2 message layouts checked against rosbags' Jazzy definitions and CDR.
 
 What it does (run by crates/ros/ci.sh; `--soak N` and `--big` add the load checks):
 1. Checks the CDR bytes of the peer's message types against rosbags' serializer
-   (OccupancyGrid, Path, and the node's service types from srv/ComputeCoveragePath.srv).
+   (OccupancyGrid, Path, PoseWithCovarianceStamped, and the node's service types from
+   srv/ComputeCoveragePath.srv).
 2. Starts `boustro-ros-node --plan-on-map --tool-size 0.3`, publishes a shared ROS map as
    nav_msgs/OccupancyGrid on rt/map (transient local, reliable; converted from its PGM as
    Nav2's map_server does in trinary mode), and receives the latched Path on
    rt/coverage_path and its kinds: they must equal `boustro plan MAP --tool-size 0.3
    --csv` waypoint for waypoint.
-3. Calls the service with a start, an end, a region and a keep-out polygon and another
+3. Publishes an /initialpose (as RViz's "2D Pose Estimate" does): a request without a
+   start, and the --plan-on-map plan of the map published again, equal `boustro plan
+   --start-pose X,Y`.
+4. Calls the service with a start, an end, a region and a keep-out polygon and another
    planner: the same comparison against the CLI with --start-pose, --end-pose,
    --region and --keepout GeoJSON files.
-4. A bad request (start off the map) gets success false and the CLI's message; a good
-   request after it is still served.
+5. A bad request (start off the map), an /initialpose in another frame: success false
+   and the CLI's message; a good request after them is still served.
 """
 
 import argparse
@@ -30,7 +34,7 @@ from dataclasses import dataclass, field
 from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import float32, float64, int8, int32, int64, sequence, uint8, uint32, uint64
+from cyclonedds.idl.types import array, float32, float64, int8, int32, int64, sequence, uint8, uint32, uint64
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
@@ -81,6 +85,18 @@ class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
 class PoseStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseStamped_"):
     header: Header = field(default_factory=Header)
     pose: Pose = field(default_factory=Pose)
+
+
+@dataclass
+class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
+    pose: Pose = field(default_factory=Pose)
+    covariance: array[float64, 36] = field(default_factory=lambda: [0.0] * 36)
+
+
+@dataclass
+class PoseWithCovarianceStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovarianceStamped_"):
+    header: Header = field(default_factory=Header)
+    pose: PoseWithCovariance = field(default_factory=PoseWithCovariance)
 
 
 @dataclass
@@ -211,6 +227,15 @@ def check_layouts(ts):
     ours_ps = PoseStamped(Header(Time(7, 9), "map"), Pose(Point(1.5, -2.25, 0.0), Quaternion(0.0, 0.0, 0.5, 0.75)))
     ref = bytes(ts.serialize_cdr(path, "nav_msgs/msg/Path"))
     check(Path(Header(Time(7, 9), "map"), [ours_ps, ours_ps]).serialize() == ref, f"nav_msgs/Path CDR equals rosbags' ({len(ref)} bytes)")
+    # /initialpose as RViz's "2D Pose Estimate" fills it (its covariance diagonal)
+    cov = [0.0] * 36
+    cov[0], cov[7], cov[35] = 0.25, 0.25, (math.pi / 12) ** 2
+    pwc = T["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=np.array(cov, dtype=np.float64))
+    ref = bytes(ts.serialize_cdr(T["geometry_msgs/msg/PoseWithCovarianceStamped"](header=h, pose=pwc),
+                                 "geometry_msgs/msg/PoseWithCovarianceStamped"))
+    ours = PoseWithCovarianceStamped(Header(Time(7, 9), "map"),
+                                     PoseWithCovariance(Pose(Point(1.5, -2.25, 0.0), Quaternion(0.0, 0.0, 0.5, 0.75)), cov))
+    check(ours.serialize() == ref, f"geometry_msgs/PoseWithCovarianceStamped CDR equals rosbags' ({len(ref)} bytes)")
     # the service: our peer's types with the request header cut off, against the .srv
     p32 = T["geometry_msgs/msg/Point32"]
     poly = T["geometry_msgs/msg/Polygon"](points=[p32(x=0.5, y=1.0, z=0.0), p32(x=2.0, y=1.0, z=0.0), p32(x=2.0, y=3.0, z=0.0)])
@@ -330,7 +355,10 @@ class Peer:
         self.dp = DomainParticipant(int(os.environ.get("ROS_DOMAIN_ID", "0")))
         latched = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.TransientLocal, Policy.History.KeepLast(1))
         svc = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.Volatile, Policy.History.KeepLast(10))
+        # RViz's "2D Pose Estimate" (rviz_default_plugins' InitialPoseTool): rclcpp::QoS(5)
+        rviz = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.Volatile, Policy.History.KeepLast(5))
         self.map_w = DataWriter(self.dp, Topic(self.dp, "rt/map", OccupancyGrid, qos=latched), qos=latched)
+        self.pose_w = DataWriter(self.dp, Topic(self.dp, "rt/initialpose", PoseWithCovarianceStamped, qos=rviz), qos=rviz)
         self.path_r = DataReader(self.dp, Topic(self.dp, "rt/coverage_path", Path, qos=latched), qos=latched)
         self.kinds_r = DataReader(self.dp, Topic(self.dp, "rt/coverage_path/kinds", UInt8MultiArray, qos=latched), qos=latched)
         self.req_w = DataWriter(self.dp, Topic(self.dp, "rq/compute_coverage_pathRequest", Request, qos=svc), qos=svc)
@@ -341,10 +369,14 @@ class Peer:
         t0 = time.time()
         while time.time() - t0 < timeout:
             if (self.req_w.get_matched_subscriptions() and self.resp_r.get_matched_publications()
-                    and self.map_w.get_matched_subscriptions()):
+                    and self.map_w.get_matched_subscriptions() and self.pose_w.get_matched_subscriptions()):
                 return time.time() - t0
             time.sleep(0.05)
         return None
+
+    def drain_paths(self):
+        self.path_r.take(100)
+        self.kinds_r.take(100)
 
     def latest_path(self, timeout):
         t0 = time.time()
@@ -370,6 +402,24 @@ class Peer:
                     return r
             time.sleep(0.002)
         return None
+
+
+def wait_log(log_path, text, count, timeout=20):
+    """Wait until the node's log holds `text` at least `count` times."""
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if open(log_path).read().count(text) >= count:
+            return True
+        time.sleep(0.02)
+    return False
+
+
+def initial_pose(x, y, frame):
+    cov = [0.0] * 36
+    cov[0], cov[7], cov[35] = 0.25, 0.25, (math.pi / 12) ** 2
+    # a yaw of 30 degrees, which the start ignores (as --start-pose X,Y has none)
+    q = Quaternion(0.0, 0.0, math.sin(math.pi / 12), math.cos(math.pi / 12))
+    return PoseWithCovarianceStamped(Header(Time(0, 0), frame), PoseWithCovariance(Pose(Point(x, y, 0.0), q), cov))
 
 
 def rss_kib(pid):
@@ -404,12 +454,13 @@ def main():
     check_layouts(ts)
 
     tmp = tempfile.mkdtemp(prefix="boustro-ros-peer-")
-    log = open(os.path.join(tmp, "node.log"), "w")
+    log_path = os.path.join(tmp, "node.log")
+    log = open(log_path, "w")
     node = subprocess.Popen([args.node, "--plan-on-map", "--tool-size", "0.3"], stderr=log, stdout=log)
     try:
         peer = Peer()
         dt = peer.wait_matched()
-        check(dt is not None, f"discovery: Cyclone DDS and the node matched on rt/map and the service topics ({dt and round(dt, 2)} s)")
+        check(dt is not None, f"discovery: Cyclone DDS and the node matched on rt/map, rt/initialpose and the service topics ({dt and round(dt, 2)} s)")
         if dt is None:
             return
         grid = occupancy_grid(args.map)
@@ -423,7 +474,28 @@ def main():
         check(ok, f"--plan-on-map: the latched rt/coverage_path equals `boustro plan --tool-size 0.3` ({why}; map {grid.info.width} x {grid.info.height}; node {t_on_map:.2f} s from publish, CLI {t_cli:.2f} s)")
         check(path is not None and path.header.frame_id == "map", "the path is in frame map")
 
-        # 3. a request with zones and poses
+        # /initialpose: the start of requests without one, and of --plan-on-map plans after it
+        # off a cell centre, and where the soak's 0.5 m tool fits too (its requests without
+        # a start start there)
+        for k in range(len(want) // 4, len(want)):
+            ix, iy = round(want[k][0] + 0.021, 3), round(want[k][1] - 0.013, 3)
+            if cli_plan(args.cli, args.map, ["--tool-size", "0.5", f"--start-pose={ix},{iy}"], tmp)[0]:
+                break
+        peer.pose_w.write(initial_pose(ix, iy, "map"))
+        got_pose = wait_log(log_path, "/initialpose: start", 1)
+        check(got_pose, "/initialpose: the node took the pose Cyclone published (reliable, volatile, keep last 5, as RViz)")
+        want_ip, err_ip, _ = cli_plan(args.cli, args.map, ["--tool-size", "0.3", f"--start-pose={ix},{iy}"], tmp)
+        r = peer.call(Request(tool_size=0.3))
+        ok, why = same_walk(path_rows(r.path, r.kinds) if r is not None and r.success else None, want_ip)
+        check(ok, f"/initialpose: a request without a start equals `boustro plan --tool-size 0.3 --start-pose={ix},{iy}` ({why}) {err_ip}")
+        check(want_ip is not None and want_ip[0][:2] != want[0][:2], "/initialpose: that start is not the default start")
+        peer.drain_paths()
+        peer.map_w.write(grid)
+        path, kinds = peer.latest_path(60)
+        ok, why = same_walk(path_rows(path, kinds) if path is not None and kinds is not None else None, want_ip)
+        check(ok, f"/initialpose: --plan-on-map on a map published after the pose starts there too ({why})")
+
+        # 3. a request with zones and poses (its own start wins over /initialpose)
         m = read_map_yaml(args.map)
         ox, oy = m["origin"][0], m["origin"][1]
         region = Polygon([Point32(f32(ox + 6.0), f32(oy + 6.0), 0.0), Point32(f32(ox + 14.0), f32(oy + 6.0), 0.0),
@@ -457,6 +529,17 @@ def main():
         tail = cli_err.split("--start-pose ", 1)[-1]
         check(r is not None and not r.success and r.message.endswith(tail),
               f"service: a start off the map gets an error, in the CLI's words: {r and r.message!r} (CLI: {cli_err!r})")
+        # an /initialpose in another frame: an error result (no TF here); an empty frame is the map's
+        peer.pose_w.write(initial_pose(ix, iy, "odom"))
+        check(wait_log(log_path, '/initialpose: a pose in frame "odom"', 1), "/initialpose: the node took a pose in frame odom")
+        r = peer.call(Request(tool_size=0.3))
+        check(r is not None and not r.success and 'frame "odom", not the map\'s frame "map"' in r.message,
+              f"/initialpose: a request without a start after a pose in frame odom gets an error: {r and r.message!r}")
+        peer.pose_w.write(initial_pose(ix, iy, ""))
+        check(wait_log(log_path, "/initialpose: start", 2), "/initialpose: the node took a pose with an empty frame_id")
+        r = peer.call(Request(tool_size=0.3))
+        ok, why = same_walk(path_rows(r.path, r.kinds) if r is not None and r.success else None, want_ip)
+        check(ok, f"/initialpose: with an empty frame_id (the map frame) the plan starts there again ({why})")
         r = peer.call(Request(planner="nonesuch"))
         check(r is not None and not r.success and "unknown planner" in r.message, f"service: an unknown planner gets an error: {r and r.message!r}")
         r = peer.call(Request(tool_size=0.3, effort="fast"))
