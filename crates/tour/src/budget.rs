@@ -303,9 +303,10 @@ const QUICK_FEW_KICKS: f64 = 0.1;
 /// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells.
 const QUICK_LARGE_KICKS: f64 = 0.02;
 
-/// Longest stretch of the order a move of [`quick`] reverses or shifts: long moves
-/// close the long transitions of a greedy walk.
-const QUICK_WINDOW: usize = 50_000;
+/// Longest stretch of the order a move of [`quick`] reverses or shifts: no limit (long
+/// moves close the long transitions of a greedy walk, and the two-level order makes
+/// them cheap: 1000x1000 random 20 % 1.135 -> 1.118 x LB against a limit of 50 000).
+const QUICK_WINDOW: usize = usize::MAX;
 
 /// The same in the first descent above [`QUICK_FEW_KICKS_UPTO`] cells, before the
 /// long moves (a descent with short moves ends shorter there, and costs less).

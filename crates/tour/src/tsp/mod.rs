@@ -16,8 +16,9 @@
 //! Every improving move must remove a *wasteful* link (anything longer than one
 //! straight step), so the search runs from a work list of wasteful links and tries only
 //! new links to cells in the neighbour lists (cells within a small geodesic radius,
-//! with their exact distances). Reversals and shifts are limited to a window of
-//! positions, which keeps each move cheap on large maps. Distances beyond the radius
+//! with their exact distances). The order is a two-level list (`order`), so a long
+//! reversal costs about the square root of the order's length; reversals and shifts
+//! may be limited to a window of positions. Distances beyond the radius
 //! come from a bounded A* and are memoised; everything is deterministic (the memo is
 //! only looked up, never iterated).
 
@@ -26,6 +27,7 @@ use std::collections::VecDeque;
 
 mod metric;
 mod moves;
+mod order;
 mod search;
 
 pub(crate) use metric::Metric;
@@ -80,16 +82,9 @@ pub(crate) fn improve(
     if n < 3 {
         return;
     }
-    let mut at = vec![NONE; m.len()];
-    for (k, &c) in seq.iter().enumerate() {
-        if !(closed && k == n - 1) {
-            at[c as usize] = k as u32;
-        }
-    }
     let last = if closed { n - 2 } else { n - 1 };
     let mut t = Tour {
-        seq,
-        at,
+        seq: order::Order::new(seq, m.len()),
         last,
         params: *params,
         queue: VecDeque::new(),
@@ -99,13 +94,13 @@ pub(crate) fn improve(
     if params.turn > 0 {
         t.turn_at = vec![false; m.len()];
         for j in 1..n - 1 {
-            let c = t.seq[j];
+            let c = t.seq.get(j);
             t.turn_at[c as usize] = t.turn_here(m, j);
         }
     }
     for k in 0..n - 1 {
         if t.wasteful(m, k) {
-            let c = t.seq[k];
+            let c = t.seq.get(k);
             t.enqueue(c);
         }
     }
@@ -114,7 +109,7 @@ pub(crate) fn improve(
     // no kick can shorten it (kept up to date from the kicks' changes)
     let floor = (n as i64 - 1) * STRAIGHT as i64;
     let mut length = if params.turn == 0 && kicks > 0 {
-        objective(m, t.seq, 0)
+        objective(m, &t.seq.to_vec(), 0)
     } else {
         i64::MAX
     };
@@ -176,6 +171,7 @@ pub(crate) fn improve(
         };
         length = length.saturating_add(t.kick(m, mv, &mut undo));
     }
+    seq.copy_from_slice(&t.seq.to_vec());
 }
 
 /// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.
@@ -238,9 +234,8 @@ enum Move {
     },
 }
 
-struct Tour<'s> {
-    seq: &'s mut [u32],
-    at: Vec<u32>,
+struct Tour {
+    seq: order::Order,
     last: usize,
     params: Params,
     queue: VecDeque<u32>,

@@ -2,10 +2,11 @@
 //! changes of the objective, applying and undoing them, and the descent from a work
 //! list of wasteful links.
 
-use super::{JUMP, LONG_CHAIN, Metric, Move, NONE, Run, Tour, apply_chain, heading, local};
+use super::order::Order;
+use super::{JUMP, LONG_CHAIN, Metric, Move, Run, Tour, apply_chain, heading, local};
 use crate::board::STRAIGHT;
 
-impl Tour<'_> {
+impl Tour {
     pub(super) fn n(&self) -> usize {
         self.seq.len()
     }
@@ -37,11 +38,11 @@ impl Tour<'_> {
         let n = self.n();
         while let Some(a) = self.queue.pop_front() {
             self.queued[a as usize] = false;
-            let i = self.at[a as usize];
-            if i == NONE || i as usize + 1 >= n || !self.wasteful(m, i as usize) {
+            let Some(i) = self.pos(a) else { continue };
+            if i + 1 >= n || !self.wasteful(m, i) {
                 continue;
             }
-            if let Some((mv, d)) = self.find(m, i as usize) {
+            if let Some((mv, d)) = self.find(m, i) {
                 total += d;
                 let touched = self.apply_tracked(m, mv);
                 if let Some(u) = undo.as_deref_mut() {
@@ -92,7 +93,7 @@ impl Tour<'_> {
         if k + 1 >= n {
             return false;
         }
-        if m.d(self.seq[k], self.seq[k + 1]) > STRAIGHT {
+        if m.d(self.seq.get(k), self.seq.get(k + 1)) > STRAIGHT {
             return true;
         }
         if self.params.turn == 0 || !self.params.turn_links {
@@ -106,7 +107,7 @@ impl Tour<'_> {
         if j == 0 || j + 1 >= self.n() {
             return false;
         }
-        let (a, b, c) = (self.seq[j - 1], self.seq[j], self.seq[j + 1]);
+        let (a, b, c) = (self.seq.get(j - 1), self.seq.get(j), self.seq.get(j + 1));
         let (dab, dbc) = (m.d(a, b), m.d(b, c));
         let (h1, h2) = (heading(m, a, b, dab), heading(m, b, c, dbc));
         h1 == JUMP || h2 == JUMP || h1 != h2
@@ -118,7 +119,7 @@ impl Tour<'_> {
         if self.turn_at.is_empty() {
             self.turn_here(m, j)
         } else {
-            j != 0 && j + 1 < self.n() && self.turn_at[self.seq[j] as usize]
+            j != 0 && j + 1 < self.n() && self.turn_at[self.seq.get(j) as usize]
         }
     }
 
@@ -166,7 +167,7 @@ impl Tour<'_> {
                     }
                 }
             };
-            r.push(self.seq[src]);
+            r.push(self.seq.get(src));
         }
         r
     }
@@ -174,7 +175,7 @@ impl Tour<'_> {
     pub(super) fn before(&self, lo: usize, hi: usize) -> Run {
         let mut r = Run::default();
         for k in lo..=hi.min(self.n() - 1) {
-            r.push(self.seq[k]);
+            r.push(self.seq.get(k));
         }
         r
     }
@@ -186,9 +187,9 @@ impl Tour<'_> {
             if b >= n {
                 0
             } else if new {
-                m.d_new(self.seq[a], self.seq[b]) as i64
+                m.d_new(self.seq.get(a), self.seq.get(b)) as i64
             } else {
-                m.d(self.seq[a], self.seq[b]) as i64
+                m.d(self.seq.get(a), self.seq.get(b)) as i64
             }
         };
         let (old, new) = match mv {
@@ -212,7 +213,7 @@ impl Tour<'_> {
         let mut exact = true;
         for &(a, b) in &new {
             if b < n {
-                let (d, known) = m.table_or_lower(self.seq[a], self.seq[b]);
+                let (d, known) = m.table_or_lower(self.seq.get(a), self.seq.get(b));
                 floor += d as i64;
                 exact &= known;
             }
@@ -252,19 +253,19 @@ impl Tour<'_> {
                 let mut rb = Run::default();
                 let mut ra = Run::default();
                 for j in s.saturating_sub(2)..=(e + 2).min(n - 1) {
-                    rb.push(self.seq[j]);
+                    rb.push(self.seq.get(j));
                     if j < s || j > e {
-                        ra.push(self.seq[j]);
+                        ra.push(self.seq.get(j));
                     }
                 }
                 let mut ib = Run::default();
                 let mut ia = Run::default();
                 for j in k.saturating_sub(1)..=(k + 2).min(n - 1) {
-                    ib.push(self.seq[j]);
-                    ia.push(self.seq[j]);
+                    ib.push(self.seq.get(j));
+                    ia.push(self.seq.get(j));
                     if j == k {
                         for o in 0..len {
-                            ia.push(self.seq[if rev { e - o } else { s + o }]);
+                            ia.push(self.seq.get(if rev { e - o } else { s + o }));
                         }
                     }
                 }
@@ -313,7 +314,7 @@ impl Tour<'_> {
         let turn = self.params.turn;
         let e = s + len - 1;
         let at = |j: isize| -> Option<u32> {
-            (j >= 0 && (j as usize) < n).then(|| self.seq[j as usize])
+            (j >= 0 && (j as usize) < n).then(|| self.seq.get(j as usize))
         };
         let run = |js: &[isize]| -> Vec<u32> { js.iter().filter_map(|&j| at(j)).collect() };
         let (si, ei, ki) = (s as isize, e as isize, k as isize);
@@ -339,45 +340,35 @@ impl Tour<'_> {
         }
         let lo = s.min(k + 1).saturating_sub(2);
         let hi = (e.max(k + 1) + 2).min(n - 1);
-        let before = &self.seq[lo..=hi];
-        let mut moved = before.to_vec();
+        let before = self.seq.read(lo, hi);
+        let mut moved = before.clone();
         apply_chain(&mut moved, s - lo, len, k - lo, rev);
-        local(m, &moved, turn, true) - local(m, before, turn, false)
+        local(m, &moved, turn, true) - local(m, &before, turn, false)
     }
 
     /// Apply a move; returns the cells whose links changed.
     pub(super) fn apply(&mut self, mv: Move) -> Vec<u32> {
         let n = self.n();
-        let closed = self.last + 1 < n;
-        let pick = |seq: &[u32], ks: &[usize]| -> Vec<u32> {
-            ks.iter().filter(|&&k| k < n).map(|&k| seq[k]).collect()
+        let pick = |seq: &Order, ks: &[usize]| -> Vec<u32> {
+            ks.iter().filter(|&&k| k < n).map(|&k| seq.get(k)).collect()
         };
         match mv {
             Move::Reverse(p, q) => {
-                let mut t = pick(self.seq, &[p.saturating_sub(1), p, q, q + 1]);
-                self.seq[p..=q].reverse();
-                for k in p..=q {
-                    self.at[self.seq[k] as usize] = k as u32;
-                }
-                t.extend(pick(self.seq, &[p, q]));
+                let mut t = pick(&self.seq, &[p.saturating_sub(1), p, q, q + 1]);
+                self.seq.reverse(p, q);
+                t.extend(pick(&self.seq, &[p, q]));
                 t
             }
             Move::Chain { s, len, k, rev } => {
                 let e = s + len - 1;
-                let t = pick(self.seq, &[s - 1, s, e, e + 1, k, k + 1]);
-                let (lo, hi) = apply_chain(self.seq, s, len, k, rev);
-                for j in lo..=hi {
-                    if !(closed && j == n - 1) {
-                        self.at[self.seq[j] as usize] = j as u32;
-                    }
-                }
+                let t = pick(&self.seq, &[s - 1, s, e, e + 1, k, k + 1]);
+                self.seq.shift(s, len, k, rev);
                 t
             }
         }
     }
 
     pub(super) fn pos(&self, c: u32) -> Option<usize> {
-        let j = self.at[c as usize];
-        (j != NONE).then_some(j as usize)
+        self.seq.pos(c)
     }
 }

@@ -4,7 +4,7 @@
 use super::{MAX_RUN, Metric, Move, Tour};
 use crate::board::DIAGONAL;
 
-impl Tour<'_> {
+impl Tour {
     /// One round of iterated local search: make `mv` (whatever it costs), descend, and
     /// undo both unless the objective did not get worse; returns the change kept (0 when
     /// undone). `undo` is scratch space.
@@ -35,7 +35,7 @@ impl Tour<'_> {
         let last = self.last;
         let mut i = i;
         let mut tries = 0;
-        while i < last && m.d(self.seq[i], self.seq[i + 1]) <= DIAGONAL {
+        while i < last && m.d(self.seq.get(i), self.seq.get(i + 1)) <= DIAGONAL {
             i += 1;
             tries += 1;
             if tries > 64 {
@@ -51,7 +51,7 @@ impl Tour<'_> {
         loop {
             while e < last
                 && e + 1 - s < MAX_RUN * runs
-                && m.d(self.seq[e], self.seq[e + 1]) <= DIAGONAL
+                && m.d(self.seq.get(e), self.seq.get(e + 1)) <= DIAGONAL
             {
                 e += 1;
             }
@@ -67,7 +67,7 @@ impl Tour<'_> {
         }
         let w = self.params.window;
         let mut best: Option<(i64, Move)> = None;
-        for end in [self.seq[s], self.seq[e]] {
+        for end in [self.seq.get(s), self.seq.get(e)] {
             let near = m.adjacent(end);
             for &(c, _) in near.items() {
                 let Some(j) = self.pos(c) else { continue };
@@ -92,7 +92,7 @@ impl Tour<'_> {
     pub(super) fn find(&mut self, m: &mut Metric<'_>, i: usize) -> Option<(Move, i64)> {
         let w = self.params.window;
         let last = self.last;
-        let (a, b) = (self.seq[i], self.seq[i + 1]);
+        let (a, b) = (self.seq.get(i), self.seq.get(i + 1));
         let e = m.d(a, b);
         let na = m.neighbours(a);
         let nb = m.neighbours(b);
@@ -164,7 +164,7 @@ impl Tour<'_> {
                 if s == 0 || e > last {
                     continue;
                 }
-                let (x, y) = (self.seq[s], self.seq[e]);
+                let (x, y) = (self.seq.get(s), self.seq.get(e));
                 let (ax, ay) = (m.adjacent(x), m.adjacent(y));
                 let mut cands = [0u32; 16];
                 let mut nc = 0;

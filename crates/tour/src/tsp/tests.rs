@@ -91,13 +91,14 @@ fn delta_matches_full_recount() {
             let mut seq = base.clone();
             // shuffle a little
             seq[1..=last].rotate_left((x % 7) as usize);
-            let mut at = vec![NONE; cells];
-            for (k, &c) in seq[..=last].iter().enumerate() {
-                at[c as usize] = k as u32;
-            }
+            // one block, and blocks of three cells (as long orders are kept)
+            let order = if x.is_multiple_of(3) {
+                order::Order::blocked(&seq, cells, 3)
+            } else {
+                order::Order::new(&seq, cells)
+            };
             let mut t = Tour {
-                seq: &mut seq,
-                at,
+                seq: order,
                 last,
                 params,
                 queue: VecDeque::new(),
@@ -106,7 +107,7 @@ fn delta_matches_full_recount() {
             };
             // the turn flags as improve keeps them
             for j in 1..n - 1 {
-                let c = t.seq[j];
+                let c = t.seq.get(j);
                 t.turn_at[c as usize] = t.turn_here(&mut m, j);
             }
             let r = |k: u64| (x >> k) as usize;
@@ -133,22 +134,22 @@ fn delta_matches_full_recount() {
                     rev: r(30) % 2 == 1,
                 }
             };
-            let before = objective(&mut m, t.seq, 10);
+            let before = objective(&mut m, &t.seq.to_vec(), 10);
             let original = t.seq.to_vec();
             let d = t.delta(&mut m, mv);
             t.apply_tracked(&mut m, mv);
-            let after = objective(&mut m, t.seq, 10);
+            let after = objective(&mut m, &t.seq.to_vec(), 10);
             assert_eq!(after - before, d, "closed {closed}: {mv:?}");
             if closed {
-                assert_eq!(t.seq[n - 1], 0, "the start stays last");
+                assert_eq!(t.seq.get(n - 1), 0, "the start stays last");
             }
             // the inverse move restores the order (used to undo rejected kicks)
             let inv = t.inverse(mv);
             t.apply_tracked(&mut m, inv);
             assert_eq!(t.seq.to_vec(), original, "{mv:?} then {inv:?}");
             t.apply_tracked(&mut m, mv);
-            for (k, &c) in t.seq[..=last].iter().enumerate() {
-                assert_eq!(t.at[c as usize] as usize, k);
+            for (k, &c) in t.seq.to_vec()[..=last].iter().enumerate() {
+                assert_eq!(t.pos(c), Some(k));
             }
             // the kept turn flags are the turns of the order as it is now
             for j in 1..n - 1 {
