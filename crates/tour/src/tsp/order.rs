@@ -148,11 +148,18 @@ impl Order {
     }
 
     /// The slot of position `k`.
-    #[inline]
+    #[inline(always)]
     fn slot_at(&self, k: usize) -> usize {
         if self.ranked.len() == 1 {
-            return k;
+            k
+        } else {
+            self.slot_in_blocks(k)
         }
+    }
+
+    /// [`Order::slot_at`] with more than one block.
+    #[inline(never)]
+    fn slot_in_blocks(&self, k: usize) -> usize {
         let bl = self.by_rank[self.rank_of(k)];
         let o = k as u32 - bl.start;
         (if bl.rev {
@@ -163,28 +170,34 @@ impl Order {
     }
 
     /// The cell at position `k`.
-    #[inline]
+    #[inline(always)]
     pub(super) fn get(&self, k: usize) -> u32 {
         self.store[self.slot_at(k)]
     }
 
     /// The position of cell `c` (its first, for the start of a closed order).
-    #[inline]
+    #[inline(always)]
     pub(super) fn pos(&self, c: u32) -> Option<usize> {
         let s = self.slot[c as usize];
         if s == NONE {
-            return None;
+            None
+        } else if self.ranked.len() == 1 {
+            Some(s as usize)
+        } else {
+            Some(self.pos_in_blocks(s))
         }
-        if self.ranked.len() == 1 {
-            return Some(s as usize);
-        }
+    }
+
+    /// The position of slot `s` with more than one block.
+    #[inline(never)]
+    fn pos_in_blocks(&self, s: u32) -> usize {
         let bl = self.blocks[self.owner[s as usize] as usize];
         let o = if bl.rev {
             bl.off + bl.len - 1 - s
         } else {
             s - bl.off
         };
-        Some((bl.start + o) as usize)
+        (bl.start + o) as usize
     }
 
     /// Put `cells` at positions `lo..lo + cells.len()` (a rearrangement of what is
