@@ -2,7 +2,8 @@
 //! `ros2-client` and RustDDS): a `nav_msgs/OccupancyGrid` in, a coverage `nav_msgs/Path`
 //! out, through the library's planning (the same calls as `boustro plan`). This library
 //! holds the parts that need no network: the messages ([`msg`]), the map a message
-//! becomes ([`map`]) and a request's plan ([`plan`]). See docs/ros2.md.
+//! becomes ([`map`]), a request's plan ([`plan`]) and the ROS 2 command-line arguments
+//! and parameters ([`params`]). See docs/ros2.md.
 
 #![deny(missing_docs)]
 // no panics on user input: library code returns errors (see docs/testing.md)
@@ -13,4 +14,5 @@
 
 pub mod map;
 pub mod msg;
+pub mod params;
 pub mod plan;

@@ -10,8 +10,10 @@ use boustro_ros::msg::{
     ComputeCoveragePathRequest, ComputeCoveragePathResponse, CycloneFramed, MultiArrayDimension,
     MultiArrayLayout, OccupancyGrid, Path, PoseWithCovarianceStamped, UInt8MultiArray,
 };
+use boustro_ros::params::{self, RosArgs, Settings, split_args};
 use boustro_ros::plan::{Defaults, StartPose, respond};
-use clap::{Parser, ValueEnum};
+use clap::parser::ValueSource;
+use clap::{ArgMatches, CommandFactory, FromArgMatches, Parser, ValueEnum};
 use ros2_client::qos::{Durability, History};
 use ros2_client::{
     Context, ContextOptions, MessageTypeName, Name, NodeName, NodeOptions, QosProfile,
@@ -49,22 +51,33 @@ enum UnknownArg {
 /// A ROS 2 coverage path planner node: subscribes to a nav_msgs/OccupancyGrid, serves
 /// boustro_msgs/srv/ComputeCoveragePath and publishes the path latched.
 #[derive(Parser, Debug)]
-#[command(name = "boustro-ros-node", version)]
+#[command(
+    name = "boustro-ros-node",
+    version,
+    after_help = "ROS 2 arguments (as `ros2 run` and launch_ros pass them), after --ros-args and up to a `--`:
+  -p, --param NAME:=VALUE    a parameter: the options above with underscores (tool_size, planner,
+                             connectivity, map_topic, ...; see docs/ros2.md); read at start only
+  --params-file FILE         a ROS 2 params YAML file (NODE: {ros__parameters: {...}}, NODE the
+                             node's full name or a wildcard such as /**)
+  -r, --remap __node:=NAME   the node's name (as --node-name); __ns:=/NS its namespace
+  -r, --remap FROM:=TO       a topic or service name (map, coverage_path, initialpose, ...)
+Parameters given after --ros-args override the options above; among them a later one wins."
+)]
 struct Args {
     /// The map topic (transient local, reliable, as Nav2's map_server publishes it).
-    #[arg(long, default_value = "/map")]
+    #[arg(long, default_value = params::DEFAULT_MAP_TOPIC)]
     map_topic: String,
     /// The path topic (nav_msgs/Path, latched); the kinds of its poses go to
     /// PATH_TOPIC/kinds (std_msgs/UInt8MultiArray: 0 cover, 1 transit).
-    #[arg(long, default_value = "/coverage_path")]
+    #[arg(long, default_value = params::DEFAULT_PATH_TOPIC)]
     path_topic: String,
     /// The service name.
-    #[arg(long, default_value = "/compute_coverage_path")]
+    #[arg(long, default_value = params::DEFAULT_SERVICE)]
     service: String,
     /// The initial pose topic (geometry_msgs/PoseWithCovarianceStamped, as RViz's "2D Pose
     /// Estimate" publishes it): the latest pose, in the map frame, is the start of requests
     /// without use_start and of --plan-on-map plans.
-    #[arg(long, default_value = "/initialpose")]
+    #[arg(long, default_value = params::DEFAULT_INITIALPOSE_TOPIC)]
     initialpose_topic: String,
     /// Also plan (default start and options) as soon as a map arrives, and publish it.
     #[arg(long)]
@@ -91,18 +104,18 @@ struct Args {
     #[arg(long, value_enum, default_value = "obstacle")]
     unknown: UnknownArg,
     /// Occupancy (0-1) above which a cell is occupied.
-    #[arg(long, default_value_t = 0.65)]
+    #[arg(long, default_value_t = params::DEFAULT_OCCUPIED_THRESH)]
     occupied_thresh: f64,
     /// Occupancy (0-1) below which a cell is free.
-    #[arg(long, default_value_t = 0.25)]
+    #[arg(long, default_value_t = params::DEFAULT_FREE_THRESH)]
     free_thresh: f64,
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = boustro::Grid::DEFAULT_CELL_LIMIT)]
     max_cells: u64,
-    /// The node's name.
-    #[arg(long, default_value = "boustro_coverage")]
+    /// The node's name (--ros-args -r __node:=NAME overrides it).
+    #[arg(long, default_value = params::DEFAULT_NODE_NAME)]
     node_name: String,
-    /// The node's namespace.
+    /// The node's namespace (--ros-args -r __ns:=/NS overrides it).
     #[arg(long, default_value = "/")]
     namespace: String,
     /// The DDS domain (ROS_DOMAIN_ID); default: $ROS_DOMAIN_ID, else 0.
@@ -114,9 +127,63 @@ fn parse_effort(text: &str) -> Result<Effort, String> {
     text.parse()
 }
 
+impl Args {
+    /// The settings the options give, before any ROS parameter.
+    fn settings(&self) -> Settings {
+        Settings {
+            tool_size_m: self.tool_size,
+            inflate_m: self.inflate,
+            planner: self.planner.clone(),
+            effort: self.effort,
+            connectivity: match self.connectivity {
+                Conn::Eight => Connectivity::Eight,
+                Conn::Four => Connectivity::Four,
+            },
+            waypoints: match self.waypoints {
+                WaypointsArg::All => WaypointMode::All,
+                WaypointsArg::Turns => WaypointMode::Turns,
+            },
+            unknown: match self.unknown {
+                UnknownArg::Obstacle => UnknownCells::Obstacle,
+                UnknownArg::Free => UnknownCells::Free,
+            },
+            occupied_thresh: self.occupied_thresh,
+            free_thresh: self.free_thresh,
+            max_cells: self.max_cells,
+            plan_on_map: self.plan_on_map,
+            map_topic: self.map_topic.clone(),
+            path_topic: self.path_topic.clone(),
+            service: self.service.clone(),
+            initialpose_topic: self.initialpose_topic.clone(),
+        }
+    }
+}
+
+/// What the node runs with: the options, the ROS parameters over them, and its names
+/// resolved and remapped.
+#[derive(Debug)]
+struct Config {
+    settings: Settings,
+    node: NodeName,
+    domain_id: u16,
+    map_topic: String,
+    path_topic: String,
+    kinds_topic: String,
+    service: String,
+    initialpose_topic: String,
+}
+
 fn main() -> ExitCode {
-    let args = match Args::try_parse() {
-        Ok(a) => a,
+    // lossy: a non-UTF-8 argument becomes an error message of clap's or ours, not a panic
+    let argv: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    let (own, ros) = match split_args(argv) {
+        Ok(x) => x,
+        Err(e) => return fail(&e.to_string()),
+    };
+    let matches = match Args::command().try_get_matches_from(&own) {
+        Ok(m) => m,
         Err(e) if !e.use_stderr() => {
             let _ = e.print();
             return ExitCode::SUCCESS;
@@ -127,21 +194,135 @@ fn main() -> ExitCode {
                 .lines()
                 .find(|l| l.starts_with("error:"))
                 .unwrap_or("error: bad arguments");
-            eprintln!("boustro-ros-node: {}", line.trim_start_matches("error: "));
-            return ExitCode::from(2);
+            return fail(line.trim_start_matches("error: "));
         }
     };
-    match run(args) {
+    let args = match Args::from_arg_matches(&matches) {
+        Ok(a) => a,
+        Err(e) => return fail(e.to_string().lines().next().unwrap_or("bad arguments")),
+    };
+    let config = match configure(&args, &matches, &ros) {
+        Ok(c) => c,
+        Err(e) => return fail(&chain(&e)),
+    };
+    match run(config) {
         Ok(never) => match never {},
-        Err(e) => {
-            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("boustro-ros-node: {}", msg.join(": "));
-            ExitCode::from(2)
-        }
+        Err(e) => fail(&chain(&e)),
     }
 }
 
-/// A ROS name `/a/b` as ros2-client's namespace and base name.
+fn fail(message: &str) -> ExitCode {
+    eprintln!(
+        "boustro-ros-node: {}",
+        message.trim_start_matches("error: ")
+    );
+    ExitCode::from(2)
+}
+
+fn chain(e: &anyhow::Error) -> String {
+    let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+    msg.join(": ")
+}
+
+/// The options, then the ROS parameters over them (a note when one overrides an option
+/// given), checked; the node's name and its topic and service names resolved and
+/// remapped. Everything is checked here, before DDS starts.
+fn configure(args: &Args, matches: &ArgMatches, ros: &RosArgs) -> Result<Config> {
+    let mut settings = args.settings();
+    let base = ros
+        .node_name
+        .clone()
+        .unwrap_or_else(|| args.node_name.clone());
+    let ns = ros
+        .namespace
+        .clone()
+        .unwrap_or_else(|| args.namespace.clone());
+    params::check_node_name(&ns, &base)?;
+    let node = NodeName::new(&ns, &base)
+        .map_err(|e| anyhow!("node name {base:?} in namespace {ns:?}: {e}"))?;
+    let fqn = node.fully_qualified_name();
+    let options: Vec<String> = Args::command()
+        .get_arguments()
+        .map(|a| a.get_id().to_string())
+        .collect();
+    // notes and warnings only once everything is good, so that an error is the only line
+    let mut noted: Vec<String> = Vec::new();
+    let mut notes = Vec::new();
+    for p in ros.parameters(&fqn)? {
+        settings.apply(&p)?;
+        if options.contains(&p.name)
+            && matches.value_source(&p.name) == Some(ValueSource::CommandLine)
+            && !noted.contains(&p.name)
+        {
+            notes.push(format!(
+                "boustro-ros-node: note: parameter {} ({}) overrides --{}",
+                p.name,
+                p.origin,
+                p.name.replace('_', "-")
+            ));
+            noted.push(p.name.clone());
+        }
+    }
+    for f in ros.files_without_section(&fqn) {
+        notes.push(format!(
+            "boustro-ros-node: warning: params file {}: no section for node {fqn} (its parameters are for other nodes)",
+            f.display()
+        ));
+    }
+    for a in &ros.ignored {
+        notes.push(format!(
+            "boustro-ros-node: note: --ros-args {a} has no effect (the node logs to stderr)"
+        ));
+    }
+    if boustro::planner(&settings.planner).is_none() {
+        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
+        anyhow::bail!(
+            "unknown planner {:?} (expected one of: {})",
+            settings.planner,
+            known.join(", ")
+        );
+    }
+    let (free, occupied) = (settings.free_thresh, settings.occupied_thresh);
+    if !(0.0 <= free && free <= occupied && occupied <= 1.0) {
+        anyhow::bail!(
+            "free_thresh {free} and occupied_thresh {occupied} (--free-thresh, --occupied-thresh or their parameters; expected 0 <= free <= occupied <= 1)"
+        );
+    }
+    let (ns, base) = (node.namespace().to_string(), node.base_name().to_string());
+    let mut used = Vec::new();
+    let mut resolve = |what: &str, name: &str| -> Result<String> {
+        let r = ros.resolve(what, name, &ns, &base)?;
+        used.extend(r.rule);
+        Ok(r.name)
+    };
+    let map_topic = resolve("map_topic", &settings.map_topic)?;
+    let path_topic = resolve("path_topic", &settings.path_topic)?;
+    let service = resolve("service", &settings.service)?;
+    let initialpose_topic = resolve("initialpose_topic", &settings.initialpose_topic)?;
+    for (i, r) in ros.remaps.iter().enumerate() {
+        if !used.contains(&i) && r.node.as_deref().is_none_or(|n| n == base) {
+            notes.push(format!(
+                "boustro-ros-node: warning: -r {}:={} names none of the node's topics and services ({map_topic}, {path_topic}, {service}, {initialpose_topic})",
+                r.from, r.to
+            ));
+        }
+    }
+    for n in notes {
+        eprintln!("{n}");
+    }
+    Ok(Config {
+        settings,
+        kinds_topic: format!("{path_topic}/kinds"),
+        node,
+        domain_id: args.domain_id,
+        map_topic,
+        path_topic,
+        service,
+        initialpose_topic,
+    })
+}
+
+/// A full ROS name `/a/b` as ros2-client's namespace and base name.
 fn name(full: &str) -> Result<Name> {
     let full = full.trim_end_matches('/');
     let (ns, base) = match full.rsplit_once('/') {
@@ -152,61 +333,36 @@ fn name(full: &str) -> Result<Name> {
     Name::new(ns, base).map_err(|e| anyhow!("{full:?} is not a ROS name ({e:?})"))
 }
 
-fn run(args: Args) -> Result<std::convert::Infallible> {
-    if boustro::planner(&args.planner).is_none() {
-        let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
-        anyhow::bail!(
-            "unknown planner {:?} (expected one of: {})",
-            args.planner,
-            known.join(", ")
-        );
-    }
+fn run(cfg: Config) -> Result<std::convert::Infallible> {
+    let s = &cfg.settings;
     let th = Thresholds {
-        occupied: args.occupied_thresh,
-        free: args.free_thresh,
-        unknown: match args.unknown {
-            UnknownArg::Obstacle => UnknownCells::Obstacle,
-            UnknownArg::Free => UnknownCells::Free,
-        },
+        occupied: s.occupied_thresh,
+        free: s.free_thresh,
+        unknown: s.unknown,
     };
-    if !(0.0 <= th.free && th.free <= th.occupied && th.occupied <= 1.0) {
-        anyhow::bail!(
-            "--free-thresh {} and --occupied-thresh {} (expected 0 <= free <= occupied <= 1)",
-            th.free,
-            th.occupied
-        );
-    }
     let mut defaults = Defaults {
-        tool_size_m: args.tool_size,
-        inflate_m: args.inflate,
-        planner: args.planner.clone(),
-        effort: args.effort,
-        connectivity: match args.connectivity {
-            Conn::Eight => Connectivity::Eight,
-            Conn::Four => Connectivity::Four,
-        },
-        waypoints: match args.waypoints {
-            WaypointsArg::All => WaypointMode::All,
-            WaypointsArg::Turns => WaypointMode::Turns,
-        },
+        tool_size_m: s.tool_size_m,
+        inflate_m: s.inflate_m,
+        planner: s.planner.clone(),
+        effort: s.effort,
+        connectivity: s.connectivity,
+        waypoints: s.waypoints,
         frame_id: "map".to_string(),
-        map_topic: args.map_topic.clone(),
+        map_topic: cfg.map_topic.clone(),
         start: None,
     };
-    let (map_name, path_name, service_name, pose_name) = (
-        name(&args.map_topic)?,
-        name(&args.path_topic)?,
-        name(&args.service)?,
-        name(&args.initialpose_topic)?,
+    let (map_name, path_name, service_name, pose_name, kinds_name) = (
+        name(&cfg.map_topic)?,
+        name(&cfg.path_topic)?,
+        name(&cfg.service)?,
+        name(&cfg.initialpose_topic)?,
+        name(&cfg.kinds_topic)?,
     );
-    let kinds_name = name(&format!("{}/kinds", args.path_topic.trim_end_matches('/')))?;
 
-    let context = Context::with_options(ContextOptions::new().domain_id(args.domain_id))
-        .map_err(|e| anyhow!("cannot start DDS on domain {} ({e:?})", args.domain_id))?;
-    let node_name = NodeName::new(&args.namespace, &args.node_name)
-        .map_err(|e| anyhow!("--node-name / --namespace: {e:?}"))?;
+    let context = Context::with_options(ContextOptions::new().domain_id(cfg.domain_id))
+        .map_err(|e| anyhow!("cannot start DDS on domain {} ({e:?})", cfg.domain_id))?;
     let mut node = context
-        .new_node(node_name, NodeOptions::new().enable_rosout(false))
+        .new_node(cfg.node.clone(), NodeOptions::new().enable_rosout(false))
         .map_err(|e| anyhow!("cannot create the node ({e:?})"))?;
     let spinner = node
         .spinner()
@@ -315,12 +471,13 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
         })
         .map_err(|e| dds("the reply writer", &e))?;
     eprintln!(
-        "boustro-ros-node: map {}, service {}, path {} (+ /kinds), initial pose {}{}",
-        args.map_topic,
-        args.service,
-        args.path_topic,
-        args.initialpose_topic,
-        if args.plan_on_map {
+        "boustro-ros-node: node {}: map {}, service {}, path {} (+ /kinds), initial pose {}{}",
+        cfg.node.fully_qualified_name(),
+        cfg.map_topic,
+        cfg.service,
+        cfg.path_topic,
+        cfg.initialpose_topic,
+        if s.plan_on_map {
             ", planning on every map"
         } else {
             ""
@@ -391,7 +548,7 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
                 x: p.pose.pose.position.x,
                 y: p.pose.pose.position.y,
                 frame_id: p.header.frame_id.clone(),
-                topic: args.initialpose_topic.clone(),
+                topic: cfg.initialpose_topic.clone(),
             };
             if s.in_frame(&defaults.frame_id) {
                 eprintln!(
@@ -409,7 +566,7 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
         if let Some(m) = latest {
             busy = true;
             let t0 = Instant::now();
-            match loaded_map(&m, &th, args.max_cells) {
+            match loaded_map(&m, &th, s.max_cells) {
                 Ok(lm) => {
                     if !m.header.frame_id.is_empty() {
                         defaults.frame_id = m.header.frame_id.clone();
@@ -422,7 +579,7 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
                         t0.elapsed().as_secs_f64() * 1e3
                     );
                     map = Some(lm);
-                    if args.plan_on_map {
+                    if s.plan_on_map {
                         let resp = respond(
                             map.as_ref(),
                             &ComputeCoveragePathRequest::default(),
@@ -436,7 +593,7 @@ fn run(args: Args) -> Result<std::convert::Infallible> {
                 }
                 Err(e) => eprintln!(
                     "boustro-ros-node: {}: {e} (keeping the previous map)",
-                    args.map_topic
+                    cfg.map_topic
                 ),
             }
         }

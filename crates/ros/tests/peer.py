@@ -18,6 +18,10 @@ What it does (run by crates/ros/ci.sh; `--soak N` and `--big` add the load check
    --region and --keepout GeoJSON files.
 5. A bad request (start off the map), an /initialpose in another frame: success false
    and the CLI's message; a good request after them is still served.
+6. (--soak N) N more requests in a row, good and bad mixed, the node's memory watched.
+7. A second node started as launch_ros starts one (`--ros-args -r __node:=...
+   -r __ns:=/r1 --params-file FILE -r /map:=...`): its latched path equals the CLI's
+   for the parameters of the file.
 """
 
 import argparse
@@ -443,6 +447,73 @@ def f32(v):
     return struct.unpack("f", struct.pack("f", v))[0]
 
 
+def params_args(args, tmp, peer, grid, want, pose, want_pose):
+    """`boustro-ros-node --tool-size 0.5 --ros-args -r __node:=coverage_b -r __ns:=/r1
+    --params-file P -r /map:=/r1/robot_map -r /compute_coverage_path:=plan
+    -r /initialpose:=initialpose --`, P as launch_ros writes a parameters dict (PyYAML's
+    block style, keys sorted): tool_size 0.3 and plan_on_map from the file win over
+    --tool-size 0.5, and the relative names are in the namespace /r1."""
+    p = os.path.join(tmp, "launch_params_test")
+    with open(p, "w") as f:
+        f.write("/**:\n  ros__parameters:\n    path_topic: coverage_path\n    plan_on_map: true\n    tool_size: 0.3\n")
+    log_path = os.path.join(tmp, "node2.log")
+    with open(log_path, "w") as log:
+        node = subprocess.Popen([args.node, "--tool-size", "0.5", "--ros-args", "-r", "__node:=coverage_b", "-r", "__ns:=/r1",
+                                 "--params-file", p, "-r", "/map:=/r1/robot_map", "-r", "/compute_coverage_path:=plan",
+                                 "-r", "/initialpose:=initialpose", "--"], stderr=log, stdout=log)
+    try:
+        latched = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.TransientLocal, Policy.History.KeepLast(1))
+        svc = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.Volatile, Policy.History.KeepLast(10))
+        rviz = Qos(Policy.Reliability.Reliable(max_blocking_time=10**9), Policy.Durability.Volatile, Policy.History.KeepLast(5))
+        dp = peer.dp
+        map_w = DataWriter(dp, Topic(dp, "rt/r1/robot_map", OccupancyGrid, qos=latched), qos=latched)
+        path_r = DataReader(dp, Topic(dp, "rt/r1/coverage_path", Path, qos=latched), qos=latched)
+        kinds_r = DataReader(dp, Topic(dp, "rt/r1/coverage_path/kinds", UInt8MultiArray, qos=latched), qos=latched)
+        pose_w = DataWriter(dp, Topic(dp, "rt/r1/initialpose", PoseWithCovarianceStamped, qos=rviz), qos=rviz)
+        req_w = DataWriter(dp, Topic(dp, "rq/r1/planRequest", Request, qos=svc), qos=svc)
+        resp_r = DataReader(dp, Topic(dp, "rr/r1/planReply", Response, qos=svc), qos=svc)
+        t0 = time.time()
+        ends = [map_w.get_matched_subscriptions, path_r.get_matched_publications, pose_w.get_matched_subscriptions,
+                req_w.get_matched_subscriptions, resp_r.get_matched_publications]
+        while time.time() - t0 < 20 and not all(f() for f in ends):
+            time.sleep(0.05)
+        check(all(f() for f in ends), f"--ros-args: the node matched on the remapped rt/r1/robot_map, rt/r1/initialpose, rq/r1/planRequest and rr/r1/planReply ({time.time() - t0:.2f} s)")
+        map_w.write(grid)
+        path = kinds = None
+        t0 = time.time()
+        while time.time() - t0 < 60 and not (path is not None and kinds is not None and len(kinds.data) == len(path.poses)):
+            for x in path_r.take(10):
+                path = x
+            for x in kinds_r.take(10):
+                kinds = x
+            time.sleep(0.02)
+        got = path_rows(path, list(kinds.data)) if path is not None and kinds is not None else None
+        ok, why = same_walk(got, want)
+        check(ok, f"--ros-args --params-file (tool_size 0.3, plan_on_map, path_topic coverage_path under -r __ns:=/r1) and -r /map:=/r1/robot_map: the latched rt/r1/coverage_path equals `boustro plan --tool-size 0.3` ({why})")
+        pose_w.write(initial_pose(pose[0], pose[1], "map"))
+        check(wait_log(log_path, "/r1/initialpose: start", 1), "--ros-args: the node took the pose on the remapped rt/r1/initialpose")
+        req_w.write(Request(guid=7, seq=1))
+        r = None
+        t0 = time.time()
+        while r is None and time.time() - t0 < 60:
+            for x in resp_r.take(10):
+                if x.seq == 1:
+                    r = x
+            time.sleep(0.002)
+        ok, why = same_walk(path_rows(r.path, r.kinds) if r is not None and r.success else None, want_pose)
+        check(ok, f"--ros-args: an empty request on the remapped service /r1/plan (the file's tool_size, the pose's start) equals `boustro plan --tool-size 0.3 --start-pose={pose[0]},{pose[1]}` ({why})")
+        text = open(log_path).read()
+        check(f"note: parameter tool_size (params file {p} (/**)) overrides --tool-size" in text,
+              "--ros-args: the params file's tool_size overrides --tool-size 0.5, and the node says so")
+        check("node /r1/coverage_b: map /r1/robot_map, service /r1/plan, path /r1/coverage_path (+ /kinds), initial pose /r1/initialpose" in text,
+              "--ros-args: -r __node and -r __ns name the node /r1/coverage_b, its names resolved and remapped")
+    finally:
+        node.terminate()
+        node.wait(10)
+        print("node 2 log (last lines):")
+        print("".join(open(log_path).readlines()[-4:]), end="")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--node", required=True)
@@ -475,11 +546,13 @@ def main():
         check(path is not None and path.header.frame_id == "map", "the path is in frame map")
 
         # /initialpose: the start of requests without one, and of --plan-on-map plans after it
-        # off a cell centre, and where the soak's 0.5 m tool fits too (its requests without
-        # a start start there)
-        for k in range(len(want) // 4, len(want)):
+        # off a cell centre, and where the soak's 0.5 m tool fits too, in its largest free
+        # area (the soak's requests without a start start there)
+        half = len(cli_plan(args.cli, args.map, ["--tool-size", "0.5"], tmp)[0])
+        for k in range(len(want) // 4, len(want), 3):
             ix, iy = round(want[k][0] + 0.021, 3), round(want[k][1] - 0.013, 3)
-            if cli_plan(args.cli, args.map, ["--tool-size", "0.5", f"--start-pose={ix},{iy}"], tmp)[0]:
+            at_half = cli_plan(args.cli, args.map, ["--tool-size", "0.5", f"--start-pose={ix},{iy}"], tmp)[0]
+            if at_half and len(at_half) >= half:
                 break
         peer.pose_w.write(initial_pose(ix, iy, "map"))
         got_pose = wait_log(log_path, "/initialpose: start", 1)
@@ -565,9 +638,16 @@ def main():
             mid = samples[len(samples) // 2]
             check(fails == 0 and rss1 - mid < 16 * 1024,
                   f"soak: {args.soak} requests (a third bad) in {time.time() - t0:.1f} s, {fails} wrong; RSS {rss0} KiB before, {mid} KiB halfway, {rss1} KiB after (samples {samples})")
-    finally:
+
+        # 7. ROS 2 arguments as launch_ros passes them: a params file (launch_ros writes a
+        # Node's parameters dict to one, keyed /**), the node's name and namespace, a remap
         node.terminate()
         node.wait(10)
+        params_args(args, tmp, peer, grid, want, (ix, iy), want_ip)
+    finally:
+        if node.poll() is None:
+            node.terminate()
+            node.wait(10)
         log.close()
         print("node log (last lines):")
         print("".join(open(os.path.join(tmp, "node.log")).readlines()[-6:]), end="")
