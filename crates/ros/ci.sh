@@ -3,8 +3,9 @@
 # tests of crates/ros (its own workspace, built into the root's target directory by its
 # .cargo/config.toml), the node built, a fresh virtual environment with cyclonedds and
 # rosbags from the package index, and tests/peer.py: Cyclone DDS publishes a shared ROS
-# map, receives the node's paths and compares them with the `boustro` binary's, then 1000
-# requests in a row with the node's memory watched.
+# map and an /initialpose, receives the node's paths and compares them with the `boustro`
+# binary's, then 1000 requests in a row with the node's memory watched, then a second node
+# started with --ros-args (a params file, __node, __ns, remaps) as launch_ros starts one.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="$PWD"

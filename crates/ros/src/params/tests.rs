@@ -166,6 +166,10 @@ fn parameter_values_are_typed_as_yaml() {
         ParamValue::Array(vec![ParamValue::Integer(1), ParamValue::Integer(2)])
     );
     assert_eq!(value(""), ParamValue::Null);
+    // launch_ros passes a `Parameter(name, value)` as `-p name:=` + PyYAML's `yaml.dump(value)`
+    assert_eq!(value("0.3\n...\n"), ParamValue::Double(0.3));
+    assert_eq!(value("true\n...\n"), ParamValue::Bool(true));
+    assert_eq!(value("paper\n...\n"), ParamValue::String("paper".into()));
 }
 
 #[test]
