@@ -187,21 +187,25 @@ impl Quick<'_> {
     /// [`QUICK_FEW_KICKS_UPTO`] cells a descent with short moves first.
     fn length_search(&mut self, ids: &mut [u32]) {
         let n = self.board.targets;
-        let kicks = if n <= QUICK_KICKS_UPTO {
-            kicks_for(n, QUICK_KICKS)
+        let (kicks, window) = if n <= QUICK_KICKS_UPTO {
+            (kicks_for(n, QUICK_KICKS), QUICK_WINDOW)
         } else if n <= QUICK_FEW_KICKS_UPTO {
-            (n as f64 * QUICK_FEW_KICKS) as usize
+            ((n as f64 * QUICK_FEW_KICKS) as usize, QUICK_WINDOW)
         } else {
             // large maps: a descent with short moves first (cheap, and it ends shorter
-            // than one with long moves), then the long moves and a few kicks
+            // than one with long moves), then moves of any length and a few kicks
             let short = tsp::Params {
                 window: QUICK_WINDOW_LARGE,
                 ..self.base
             };
             tsp::improve(&mut self.m, ids, self.closed, &short, 0);
-            (n as f64 * QUICK_LARGE_KICKS) as usize
+            ((n as f64 * QUICK_LARGE_KICKS) as usize, usize::MAX)
         };
-        tsp::improve(&mut self.m, ids, self.closed, &self.base, kicks);
+        let params = tsp::Params {
+            window,
+            ..self.base
+        };
+        tsp::improve(&mut self.m, ids, self.closed, &params, kicks);
     }
 
     /// The shortest walk (order `ids`) and, up to [`QUICK_KICKS_UPTO`] cells, the
@@ -301,12 +305,13 @@ const QUICK_FEW_KICKS_UPTO: usize = 200_000;
 const QUICK_FEW_KICKS: f64 = 0.1;
 
 /// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells.
-const QUICK_LARGE_KICKS: f64 = 0.02;
+const QUICK_LARGE_KICKS: f64 = 0.015;
 
-/// Longest stretch of the order a move of [`quick`] reverses or shifts: no limit (long
-/// moves close the long transitions of a greedy walk, and the two-level order makes
-/// them cheap: 1000x1000 random 20 % 1.135 -> 1.118 x LB against a limit of 50 000).
-const QUICK_WINDOW: usize = usize::MAX;
+/// Longest stretch of the order a move of [`quick`] reverses or shifts up to
+/// [`QUICK_FEW_KICKS_UPTO`] cells: long moves close the long transitions of a greedy
+/// walk. Above, after the short descent, moves have no limit (the two-level order makes
+/// them cheap there: 1000x1000 random 20 % 1.135 -> 1.118 x LB against this limit).
+const QUICK_WINDOW: usize = 50_000;
 
 /// The same in the first descent above [`QUICK_FEW_KICKS_UPTO`] cells, before the
 /// long moves (a descent with short moves ends shorter there, and costs less).

@@ -31,6 +31,7 @@ mod order;
 mod search;
 
 pub(crate) use metric::Metric;
+use order::Positions;
 
 const NONE: u32 = u32::MAX;
 /// A distance that no move can afford.
@@ -70,7 +71,9 @@ impl Default for Params {
 /// Improve an open order of cell ids (`seq[0]` is the start and stays first; with
 /// `closed`, the last element is the start again and stays last): a local descent, then
 /// `kicks` rounds of iterated local search (a random chain move near a wasteful link,
-/// descent, kept only if the objective did not get worse), from a fixed seed.
+/// descent, kept only if the objective did not get worse), from a fixed seed. Orders of
+/// [`order::BLOCKED_FROM`] cells or more with moves longer than [`order::FLAT_WINDOW`]
+/// are searched as a two-level list.
 pub(crate) fn improve(
     m: &mut Metric<'_>,
     seq: &mut [u32],
@@ -78,13 +81,30 @@ pub(crate) fn improve(
     params: &Params,
     kicks: usize,
 ) {
-    let n = seq.len();
-    if n < 3 {
+    if seq.len() < 3 {
         return;
     }
+    let cells = m.len();
+    let done = if seq.len() < order::BLOCKED_FROM || params.window <= order::FLAT_WINDOW {
+        search(m, order::Flat::new(seq, cells), closed, params, kicks)
+    } else {
+        search(m, order::Blocked::new(seq, cells), closed, params, kicks)
+    };
+    seq.copy_from_slice(&done);
+}
+
+/// [`improve`] on an order kept as `O`; returns the improved order.
+fn search<O: Positions>(
+    m: &mut Metric<'_>,
+    seq: O,
+    closed: bool,
+    params: &Params,
+    kicks: usize,
+) -> Vec<u32> {
+    let n = seq.len();
     let last = if closed { n - 2 } else { n - 1 };
     let mut t = Tour {
-        seq: order::Order::new(seq, m.len()),
+        seq,
         last,
         params: *params,
         queue: VecDeque::new(),
@@ -171,7 +191,7 @@ pub(crate) fn improve(
         };
         length = length.saturating_add(t.kick(m, mv, &mut undo));
     }
-    seq.copy_from_slice(&t.seq.to_vec());
+    t.seq.to_vec()
 }
 
 /// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.
@@ -234,8 +254,8 @@ enum Move {
     },
 }
 
-struct Tour {
-    seq: order::Order,
+struct Tour<O> {
+    seq: O,
     last: usize,
     params: Params,
     queue: VecDeque<u32>,

@@ -2,11 +2,11 @@
 //! changes of the objective, applying and undoing them, and the descent from a work
 //! list of wasteful links.
 
-use super::order::Order;
+use super::order::Positions;
 use super::{JUMP, LONG_CHAIN, Metric, Move, Run, Tour, apply_chain, heading, local};
 use crate::board::STRAIGHT;
 
-impl Tour {
+impl<O: Positions> Tour<O> {
     pub(super) fn n(&self) -> usize {
         self.seq.len()
     }
@@ -180,7 +180,8 @@ impl Tour {
         r
     }
 
-    /// The change of the summed link lengths alone (turns ignored) for a move.
+    /// The change of the summed link lengths alone (turns ignored) for a move; at or
+    /// above `bound`, possibly only a lower bound on it.
     pub(super) fn link_delta(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
         let n = self.n();
         let l = |m: &mut Metric<'_>, a: usize, b: usize, new: bool| -> i64 {
@@ -210,18 +211,27 @@ impl Tour {
         // new links from the table where it has them, else their lower bounds first: a
         // move those already rule out needs no distance search
         let mut floor = -old;
-        let mut exact = true;
-        for &(a, b) in &new {
+        let mut lower = [None; 3];
+        for (j, &(a, b)) in new.iter().enumerate() {
             if b < n {
                 let (d, known) = m.table_or_lower(self.seq.get(a), self.seq.get(b));
                 floor += d as i64;
-                exact &= known;
+                if !known {
+                    lower[j] = Some(d);
+                }
             }
         }
-        if exact || floor >= bound {
-            return floor;
+        // then the searches one by one, each raising the floor: the first that reaches
+        // `bound` settles it (the caller only needs the change below `bound`)
+        for (j, &(a, b)) in new.iter().enumerate() {
+            if floor >= bound {
+                break;
+            }
+            if let Some(d) = lower[j] {
+                floor += l(m, a, b, true) - d as i64;
+            }
         }
-        new.iter().map(|&(a, b)| l(m, a, b, true)).sum::<i64>() - old
+        floor
     }
 
     /// `objective after - objective before` for a move.
@@ -349,7 +359,7 @@ impl Tour {
     /// Apply a move; returns the cells whose links changed.
     pub(super) fn apply(&mut self, mv: Move) -> Vec<u32> {
         let n = self.n();
-        let pick = |seq: &Order, ks: &[usize]| -> Vec<u32> {
+        let pick = |seq: &O, ks: &[usize]| -> Vec<u32> {
             ks.iter().filter(|&&k| k < n).map(|&k| seq.get(k)).collect()
         };
         match mv {

@@ -1,19 +1,110 @@
-//! The order of first visits as a two-level list, so that reversing a long stretch
-//! costs about the square root of the order's length instead of the stretch's.
+//! The order of first visits with positions: [`Flat`], an array (every reversal
+//! rewrites its stretch), and [`Blocked`], a two-level list in which reversing a long
+//! stretch costs about the square root of the order's length instead of the stretch's.
 //!
-//! The order is cut into blocks, each a range of one backing array read either way
-//! round. Reversing positions `p..=q` splits the blocks at both ends and turns the
+//! [`Blocked`] cuts the order into blocks, each a range of one backing array read either
+//! way round. Reversing positions `p..=q` splits the blocks at both ends and turns the
 //! blocks between around (their order and their direction), touching no cell; a short
 //! stretch is rewritten in place instead. Cells keep their slot in the backing array,
 //! so the position of a cell is its block's start plus its offset. When splits have
-//! made too many blocks, the order is laid out again in blocks of the base size.
-//! Orders up to [`BLOCKED_FROM`] cells stay one block (a flat array, as fast to read).
+//! made too many blocks, the order is laid out again in blocks of the base size. The
+//! local search is generic over the two, so orders below [`BLOCKED_FROM`] cells keep
+//! the array's plain reads.
 
 use super::NONE;
 use std::cell::Cell as Memo;
 
-/// Orders shorter than this stay one block (every reversal rewritten in place).
-const BLOCKED_FROM: usize = 200_000;
+/// Orders of at least this many cells are [`Blocked`] when moves may span more than
+/// [`FLAT_WINDOW`] positions; others [`Flat`].
+pub(super) const BLOCKED_FROM: usize = 200_000;
+
+/// Moves spanning at most this many positions keep an order [`Flat`] (its reversals
+/// are no longer than this; a blocked order would only slow its reads).
+pub(super) const FLAT_WINDOW: usize = 50_000;
+
+/// An order of cell ids with positions: what the local search reads and changes.
+pub(super) trait Positions {
+    /// Positions in the order.
+    fn len(&self) -> usize;
+    /// The cell at position `k`.
+    fn get(&self, k: usize) -> u32;
+    /// The position of cell `c` (its first, for the start of a closed order).
+    fn pos(&self, c: u32) -> Option<usize>;
+    /// Reverse positions `p..=q`.
+    fn reverse(&mut self, p: usize, q: usize);
+    /// Move the chain at positions `s..s + len` to after position `k`, reversed if
+    /// `rev` (as [`super::apply_chain`]).
+    fn shift(&mut self, s: usize, len: usize, k: usize, rev: bool);
+    /// The cells in order.
+    fn to_vec(&self) -> Vec<u32>;
+    /// The cells at positions `lo..=hi`.
+    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
+        (lo..=hi).map(|k| self.get(k)).collect()
+    }
+}
+
+/// The order as an array, with the position of every cell.
+#[derive(Debug)]
+pub(super) struct Flat {
+    seq: Vec<u32>,
+    at: Vec<u32>,
+}
+
+impl Flat {
+    /// The order `seq` over cell ids below `cells`.
+    pub(super) fn new(seq: &[u32], cells: usize) -> Flat {
+        let mut at = vec![NONE; cells];
+        for (k, &c) in seq.iter().enumerate().rev() {
+            at[c as usize] = k as u32;
+        }
+        Flat {
+            seq: seq.to_vec(),
+            at,
+        }
+    }
+
+    fn renumber(&mut self, lo: usize, hi: usize) {
+        for k in lo..=hi {
+            self.at[self.seq[k] as usize] = k as u32;
+        }
+    }
+}
+
+impl Positions for Flat {
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.seq.len()
+    }
+
+    #[inline(always)]
+    fn get(&self, k: usize) -> u32 {
+        self.seq[k]
+    }
+
+    #[inline(always)]
+    fn pos(&self, c: u32) -> Option<usize> {
+        let j = self.at[c as usize];
+        (j != NONE).then_some(j as usize)
+    }
+
+    fn reverse(&mut self, p: usize, q: usize) {
+        self.seq[p..=q].reverse();
+        self.renumber(p, q);
+    }
+
+    fn shift(&mut self, s: usize, len: usize, k: usize, rev: bool) {
+        let (lo, hi) = super::apply_chain(&mut self.seq, s, len, k, rev);
+        self.renumber(lo, hi);
+    }
+
+    fn to_vec(&self) -> Vec<u32> {
+        self.seq.clone()
+    }
+
+    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
+        self.seq[lo..=hi].to_vec()
+    }
+}
 
 /// One block: slots `off..off + len` of the backing array, at positions
 /// `start..start + len` of the order, read backwards if `rev`.
@@ -25,9 +116,9 @@ struct Block {
     rev: bool,
 }
 
-/// An order of cell ids with positions, `get`, `pos` and `reverse`.
+/// The order as a two-level list (see the module's documentation).
 #[derive(Debug)]
-pub(super) struct Order {
+pub(super) struct Blocked {
     /// The cells, block by block (each block a range).
     store: Vec<u32>,
     /// The slot of each cell id (`NONE` if absent; a cell listed twice, the start of a
@@ -48,23 +139,18 @@ pub(super) struct Order {
     hit: Memo<[usize; 2]>,
 }
 
-impl Order {
-    /// The order `seq` over cell ids below `cells`: one block below [`BLOCKED_FROM`]
-    /// cells, else blocks of about the square root of its length.
-    pub(super) fn new(seq: &[u32], cells: usize) -> Order {
-        let n = seq.len();
-        if n < BLOCKED_FROM {
-            Order::blocked(seq, cells, n.max(1))
-        } else {
-            Order::blocked(seq, cells, ((n as f64).sqrt() as usize).max(64))
-        }
+impl Blocked {
+    /// The order `seq` over cell ids below `cells`, in blocks of about the square root
+    /// of its length.
+    pub(super) fn new(seq: &[u32], cells: usize) -> Blocked {
+        Blocked::with_base(seq, cells, ((seq.len() as f64).sqrt() as usize).max(64))
     }
 
     /// The order `seq` in blocks of `base` cells (stretches shorter than two blocks are
     /// reversed in place; with one block, every stretch).
-    pub(super) fn blocked(seq: &[u32], cells: usize, base: usize) -> Order {
+    pub(super) fn with_base(seq: &[u32], cells: usize, base: usize) -> Blocked {
         let n = seq.len();
-        let mut o = Order {
+        let mut o = Blocked {
             store: Vec::new(),
             slot: vec![NONE; cells],
             owner: Vec::new(),
@@ -157,7 +243,7 @@ impl Order {
         }
     }
 
-    /// [`Order::slot_at`] with more than one block.
+    /// [`Blocked::slot_at`] with more than one block.
     #[inline(never)]
     fn slot_in_blocks(&self, k: usize) -> usize {
         let bl = self.by_rank[self.rank_of(k)];
@@ -360,6 +446,36 @@ impl Order {
     }
 }
 
+impl Positions for Blocked {
+    fn len(&self) -> usize {
+        Blocked::len(self)
+    }
+
+    fn get(&self, k: usize) -> u32 {
+        Blocked::get(self, k)
+    }
+
+    fn pos(&self, c: u32) -> Option<usize> {
+        Blocked::pos(self, c)
+    }
+
+    fn reverse(&mut self, p: usize, q: usize) {
+        Blocked::reverse(self, p, q);
+    }
+
+    fn shift(&mut self, s: usize, len: usize, k: usize, rev: bool) {
+        Blocked::shift(self, s, len, k, rev);
+    }
+
+    fn to_vec(&self) -> Vec<u32> {
+        Blocked::to_vec(self)
+    }
+
+    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
+        Blocked::read(self, lo, hi)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -372,9 +488,9 @@ mod tests {
             let seq: Vec<u32> = (0..n as u32).collect();
             let mut flat = seq.clone();
             let mut o = if n > BLOCKED_FROM {
-                Order::new(&seq, n)
+                Blocked::new(&seq, n)
             } else {
-                Order::blocked(&seq, n, base)
+                Blocked::with_base(&seq, n, base)
             };
             assert!(o.ranked.len() > 1, "blocked");
             let mut rng = 7u64;

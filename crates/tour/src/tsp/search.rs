@@ -1,10 +1,11 @@
 //! Finding an improving move for a wasteful link (2-opt and Or-opt through the
 //! neighbour lists) and the kicks of the iterated local search.
 
+use super::order::Positions;
 use super::{MAX_RUN, Metric, Move, Tour};
 use crate::board::DIAGONAL;
 
-impl Tour {
+impl<O: Positions> Tour<O> {
     /// One round of iterated local search: make `mv` (whatever it costs), descend, and
     /// undo both unless the objective did not get worse; returns the change kept (0 when
     /// undone). `undo` is scratch space.

@@ -65,8 +65,16 @@ fn closed_tours_keep_the_start_at_both_ends() {
     }
 }
 
+/// The moves' deltas are exact and every move undoes, on an array and on two-level
+/// lists (blocks of three cells, and one block).
 #[test]
 fn delta_matches_full_recount() {
+    delta_matches_full_recount_on(order::Flat::new);
+    delta_matches_full_recount_on(|s, c| order::Blocked::with_base(s, c, 3));
+    delta_matches_full_recount_on(|s, c| order::Blocked::with_base(s, c, c + 1));
+}
+
+fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
     let (_, b) = board("..........\n..##......\n..........\n......#...\n..........");
     let params = Params {
         turn: 10,
@@ -91,14 +99,8 @@ fn delta_matches_full_recount() {
             let mut seq = base.clone();
             // shuffle a little
             seq[1..=last].rotate_left((x % 7) as usize);
-            // one block, and blocks of three cells (as long orders are kept)
-            let order = if x.is_multiple_of(3) {
-                order::Order::blocked(&seq, cells, 3)
-            } else {
-                order::Order::new(&seq, cells)
-            };
             let mut t = Tour {
-                seq: order,
+                seq: make(&seq, cells),
                 last,
                 params,
                 queue: VecDeque::new(),
