@@ -100,6 +100,11 @@ pub(crate) fn quick(
         // long moves pay where the kicks follow them; a descent alone does better with
         // short ones
         window: QUICK_WINDOW,
+        search_limit: if board.targets > QUICK_KICKS_UPTO {
+            QUICK_SEARCH_LIMIT_LARGE
+        } else {
+            tsp::Params::default().search_limit
+        },
         ..tsp::Params::default()
     };
     let mut q = Quick {
@@ -312,6 +317,12 @@ const QUICK_LARGE_KICKS: f64 = 0.015;
 /// walk. Above, after the short descent, moves have no limit (the two-level order makes
 /// them cheap there: 1000x1000 random 20 % 1.135 -> 1.118 x LB against this limit).
 const QUICK_WINDOW: usize = 50_000;
+
+/// Cells a distance search beyond the neighbour table may settle in [`quick`] above
+/// [`QUICK_KICKS_UPTO`] cells (the default below): long moves need the distances of long
+/// new links (random 20 %: 500x500 1.100 -> 1.094, 1000x1000 1.123 -> 1.119 x LB, for
+/// 2-6 % more time; no change on maps of a few thousand cells).
+const QUICK_SEARCH_LIMIT_LARGE: usize = 1600;
 
 /// The same in the first descent above [`QUICK_FEW_KICKS_UPTO`] cells, before the
 /// long moves (a descent with short moves ends shorter there, and costs less).
