@@ -73,8 +73,7 @@ pub(crate) fn fast(
 }
 
 /// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
-/// greedy constructions (above [`LARGE`] cells only the one without the cut test; each
-/// with a descent first up to [`QUICK_KICKS_UPTO`] cells),
+/// greedy constructions (each with a descent first up to [`QUICK_KICKS_UPTO`] cells),
 /// the shortest of them improved for length alone (2-opt and
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
@@ -152,15 +151,7 @@ impl Quick<'_> {
         let (board, s, opts) = (self.board, self.s, self.opts);
         let small = board.targets <= QUICK_KICKS_UPTO;
         let rooms = small.then(|| greedy::Rooms::new(board, s)).flatten();
-        // above LARGE cells, as in `fast`, only the walk without the cut test: the other
-        // costs as much, and the search from it ends no shorter (1000x1000 random 20 %
-        // the same walk, rooms 1.059 against 1.047 x LB)
-        let ks = if board.targets > LARGE {
-            &KNOBS[1..2]
-        } else {
-            &KNOBS[..2]
-        };
-        let mut built: Vec<Vec<usize>> = ks
+        let mut built: Vec<Vec<usize>> = KNOBS[..2]
             .iter()
             .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
             .collect();
