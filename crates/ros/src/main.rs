@@ -5,6 +5,7 @@ use anyhow::{Result, anyhow};
 use boustro::output::WaypointMode;
 use boustro::robot::{LoadedMap, UnknownCells};
 use boustro::{Connectivity, Effort};
+use boustro_ros::fresh::Since;
 use boustro_ros::map::{Thresholds, loaded_map};
 use boustro_ros::msg::{
     ComputeCoveragePathRequest, ComputeCoveragePathResponse, CycloneFramed, MultiArrayDimension,
@@ -334,6 +335,9 @@ fn name(full: &str) -> Result<Name> {
 }
 
 fn run(cfg: Config) -> Result<std::convert::Infallible> {
+    // requests and initial poses written before this instant are not acted on (see
+    // boustro_ros::fresh): taken before DDS starts, so that nothing it delivers is older
+    let since = Since::now();
     let s = &cfg.settings;
     let th = Thresholds {
         occupied: s.occupied_thresh,
@@ -534,7 +538,16 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
         let mut pose: Option<PoseWithCovarianceStamped> = None;
         loop {
             match pose_sub.take() {
-                Ok(Some((p, _))) => pose = Some(p),
+                Ok(Some((p, info))) => {
+                    let age = since.check(info.source_timestamp().map(|t| t.to_nanos()));
+                    match age.refusal(&format!("an {} sample", cfg.initialpose_topic)) {
+                        None => pose = Some(p),
+                        Some(why) => {
+                            busy = true;
+                            eprintln!("boustro-ros-node: {why}")
+                        }
+                    }
+                }
                 Ok(None) => break,
                 Err(e) => {
                     eprintln!("boustro-ros-node: an initial pose that cannot be read ({e:?})");
@@ -601,8 +614,32 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
             match req_reader.take_next_sample() {
                 Ok(Some(sample)) => {
                     busy = true;
-                    served += 1;
+                    let info = sample.sample_info();
+                    let source = info
+                        .source_timestamp()
+                        .and_then(|t| ros2_client::ROSTime::try_from(t).ok())
+                        .map(|t| t.to_nanos());
+                    let (writer, seq) =
+                        (info.writer_guid(), info.sample_identity().sequence_number);
                     let framed = sample.into_value();
+                    if let Some(why) = since.check(source).refusal("a request") {
+                        eprintln!(
+                            "boustro-ros-node: {why} (writer {writer:?}, sequence number {seq:?})"
+                        );
+                        let reply = CycloneFramed {
+                            header: framed.header,
+                            body: ComputeCoveragePathResponse {
+                                success: false,
+                                message: why,
+                                ..ComputeCoveragePathResponse::default()
+                            },
+                        };
+                        if let Err(e) = resp_writer.write(reply, None) {
+                            eprintln!("boustro-ros-node: cannot send the response ({e:?})");
+                        }
+                        continue;
+                    }
+                    served += 1;
                     let resp = respond(map.as_ref(), &framed.body, &defaults);
                     log(&format!("request {served}"), &resp);
                     if resp.success {

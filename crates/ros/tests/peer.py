@@ -19,7 +19,10 @@ What it does (run by crates/ros/ci.sh; `--soak N` and `--big` add the load check
 5. A bad request (start off the map), an /initialpose in another frame: success false
    and the CLI's message; a good request after them is still served.
 6. (--soak N) N more requests in a row, good and bad mixed, the node's memory watched.
-7. A second node started as launch_ros starts one (`--ros-args -r __node:=...
+7. A restart: a new node started while this client is alive must not act on the requests
+   and /initialpose samples still in the client's writer histories (written before it
+   started): they get errors, nothing from them is published.
+8. A second node started as launch_ros starts one (`--ros-args -r __node:=...
    -r __ns:=/r1 --params-file FILE -r /map:=...`): its latched path equals the CLI's
    for the parameters of the file.
 """
@@ -447,6 +450,58 @@ def f32(v):
     return struct.unpack("f", struct.pack("f", v))[0]
 
 
+def restart(args, tmp, peer, want):
+    """A node started while this client is alive: the peer's request writer (reliable,
+    volatile, keep last 10) still holds the last requests, and its /initialpose writer
+    (keep last 5, as RViz) the last poses. The new node must not act on any of them: the
+    latched rt/coverage_path is its --plan-on-map plan from the default start (not an old
+    request's plan, nor a plan from an old pose); old requests, if they reach it, get
+    success false and are not published; a request written after it started is served."""
+    peer.drain_paths()
+    old = {}
+    for r in peer.resp_r.take(100):
+        old[r.seq] = r
+    last_seq = peer.seq
+    log_path = os.path.join(tmp, "node3.log")
+    log = open(log_path, "w")
+    node = subprocess.Popen([args.node, "--plan-on-map", "--tool-size", "0.3"], stderr=log, stdout=log)
+    try:
+        dt = peer.wait_matched()
+        check(dt is not None, f"restart: a new node on the same names matched the live client ({dt and round(dt, 2)} s)")
+        # the map arrives (transient local), the plan on it is published; give old samples
+        # time to arrive: the node logs each one it refuses
+        check(wait_log(log_path, "plan on map:", 1, 30), "restart: the new node planned on the latched map")
+        time.sleep(3.0)
+        paths, kinds = [], []
+        for x in peer.path_r.take(100):
+            paths.append(x)
+        for x in peer.kinds_r.take(100):
+            kinds.append(x)
+        replies = list(peer.resp_r.take(100))
+        text = open(log_path).read()
+        stale_req = text.count("boustro-ros-node: a request written")
+        check(len(paths) >= 1 and all(same_walk(path_rows(p, k.data), want)[0] for p, k in zip(paths, kinds)) and len(paths) == len(kinds),
+              f"restart: every path the new node published ({len(paths)}) is its plan on the map from the default start, "
+              f"not an old request's or an old /initialpose's (`boustro plan --tool-size 0.3`, {len(want)} waypoints)")
+        check(all(not r.success and r.seq <= last_seq for r in replies),
+              f"restart: the {len(replies)} replies to requests written before the node started are errors "
+              f"({sorted(r.seq for r in replies)}; {stale_req} refused in the log)")
+        check(stale_req >= 1 and "request 1:" not in text.split("boustro-ros-node: a request written")[0],
+              f"restart: the node received the client's old requests and refused them ({stale_req}), planning none")
+        check("/initialpose: start" not in text and "an /initialpose sample written" in text, "restart: the old /initialpose samples reached the node and were not taken as the start")
+        r = peer.call(Request(tool_size=0.3))
+        ok, why = same_walk(path_rows(r.path, r.kinds) if r is not None and r.success else None, want)
+        check(ok, f"restart: a request written after the node started is served (from the default start: {why})")
+        p, k = peer.latest_path(10)
+        check(p is not None and len(p.poses) == len(want), "restart: and its path is published latched")
+    finally:
+        node.terminate()
+        node.wait(10)
+        log.close()
+        print("node 3 log (first lines):")
+        print("".join(l for l in open(log_path).readlines() if "a request written" not in l)[-3000:], end="")
+
+
 def params_args(args, tmp, peer, grid, want, pose, want_pose):
     """`boustro-ros-node --tool-size 0.5 --ros-args -r __node:=coverage_b -r __ns:=/r1
     --params-file P -r /map:=/r1/robot_map -r /compute_coverage_path:=plan
@@ -643,6 +698,12 @@ def main():
         # Node's parameters dict to one, keyed /**), the node's name and namespace, a remap
         node.terminate()
         node.wait(10)
+        # a pose and a request while no node runs: in the writers' histories (keep last 5
+        # and 10) when the next node starts, as a crashed node's last ones would be
+        peer.pose_w.write(initial_pose(ix, iy, "map"))
+        peer.seq += 1
+        peer.req_w.write(Request(guid=0x1122334455667788, seq=peer.seq, tool_size=0.5, waypoints="turns"))
+        restart(args, tmp, peer, want)
         params_args(args, tmp, peer, grid, want, (ix, iy), want_ip)
     finally:
         if node.poll() is None:
