@@ -18,7 +18,8 @@ What it does (run by crates/ros/ci.sh; `--soak N` and `--big` add the load check
    --region and --keepout GeoJSON files.
 5. A bad request (start off the map), an /initialpose in another frame: success false
    and the CLI's message; a good request after them is still served.
-6. (--soak N) N more requests in a row, good and bad mixed, the node's memory watched.
+6. (--soak N) N more requests in a row, good and bad mixed, the node's memory watched
+   (--soak-pause S: S seconds between them).
 7. A restart: a new node started while this client is alive must not act on the requests
    and /initialpose samples still in the client's writer histories (written before it
    started): they get errors, nothing from them is published.
@@ -575,6 +576,7 @@ def main():
     ap.add_argument("--cli", required=True)
     ap.add_argument("--map", required=True, help="a ROS map YAML (trinary)")
     ap.add_argument("--soak", type=int, default=0, help="this many more requests, good and bad mixed, memory watched")
+    ap.add_argument("--soak-pause", type=float, default=0.0, help="seconds between the soak's requests (default none)")
     args = ap.parse_args()
     ts = typestore()
     check_layouts(ts)
@@ -687,8 +689,10 @@ def main():
                 r = peer.call(q)
                 if r is None or r.success != (i % 3 != 2):
                     fails += 1
-                if i % max(1, args.soak // 10) == 0:
+                if i % max(1, args.soak // 20) == 0:
                     samples.append(rss_kib(node.pid))
+                if args.soak_pause:
+                    time.sleep(args.soak_pause)
             rss1 = rss_kib(node.pid)
             mid = samples[len(samples) // 2]
             check(fails == 0 and rss1 - mid < 16 * 1024,
