@@ -334,6 +334,10 @@ fn name(full: &str) -> Result<Name> {
     Name::new(ns, base).map_err(|e| anyhow!("{full:?} is not a ROS name ({e:?})"))
 }
 
+/// The longest a request's path waits for its reply to be acknowledged before it is
+/// published latched anyway (a client that went away, a slow link).
+const LATCH_WAIT: Duration = Duration::from_secs(5);
+
 fn run(cfg: Config) -> Result<std::convert::Infallible> {
     // requests and initial poses written before this instant are not acted on (see
     // boustro_ros::fresh): taken before DDS starts, so that nothing it delivers is older
@@ -488,22 +492,22 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
         }
     );
 
-    let publish = |resp: &ComputeCoveragePathResponse| {
+    let publish = |path: Path, kinds: Vec<u8>| {
         let kinds = UInt8MultiArray {
             layout: MultiArrayLayout {
                 dim: vec![MultiArrayDimension {
                     label: "poses".to_string(),
-                    size: resp.kinds.len() as u32,
-                    stride: resp.kinds.len() as u32,
+                    size: kinds.len() as u32,
+                    stride: kinds.len() as u32,
                 }],
                 data_offset: 0,
             },
-            data: resp.kinds.clone(),
+            data: kinds,
         };
         if let Err(e) = kinds_pub.publish(kinds) {
             eprintln!("boustro-ros-node: cannot publish the kinds ({e:?})");
         }
-        if let Err(e) = path_pub.publish(resp.path.clone()) {
+        if let Err(e) = path_pub.publish(path) {
             eprintln!("boustro-ros-node: cannot publish the path ({e:?})");
         }
     };
@@ -521,6 +525,11 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
     };
 
     let mut map: Option<LoadedMap> = None;
+    // a request's path, published latched once its reply has been acknowledged (or after
+    // LATCH_WAIT): a large reply and the same path latched sent at once over loopback
+    // lose most of their datagrams to the peer's receive buffer and take many times
+    // longer (docs/ros2.md, "Large paths")
+    let mut pending: Option<(Path, Vec<u8>, Instant)> = None;
     let mut served: u64 = 0;
     loop {
         let mut busy = false;
@@ -600,7 +609,9 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
                         );
                         log("plan on map", &resp);
                         if resp.success {
-                            publish(&resp);
+                            // the latest plan wins over a request's path not yet published
+                            pending = None;
+                            publish(resp.path, resp.kinds);
                         }
                     }
                 }
@@ -643,7 +654,7 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
                     let resp = respond(map.as_ref(), &framed.body, &defaults);
                     log(&format!("request {served}"), &resp);
                     if resp.success {
-                        publish(&resp);
+                        pending = Some((resp.path.clone(), resp.kinds.clone(), Instant::now()));
                     }
                     let reply = CycloneFramed {
                         header: framed.header,
@@ -658,6 +669,18 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
                     eprintln!("boustro-ros-node: a request that cannot be read ({e:?})");
                     break;
                 }
+            }
+        }
+        if let Some((_, _, written)) = &pending {
+            // true also when no client's reply reader is matched
+            let acked = resp_writer
+                .wait_for_acknowledgments(Duration::ZERO)
+                .unwrap_or(true);
+            if (acked || written.elapsed() >= LATCH_WAIT)
+                && let Some((path, kinds, _)) = pending.take()
+            {
+                busy = true;
+                publish(path, kinds);
             }
         }
         if !busy {

@@ -5,7 +5,10 @@ to the Path received, against `boustro plan MAP ...` on the same map and options
 time, the binary's own reading and writing included). Both paths are compared too.
 
     python crates/ros/tests/bench.py --node target/release/boustro-ros-node \\
-        --cli target/release/boustro --size 2000 --effort fast
+        --cli target/release/boustro --size 2000 --effort fast [--cyclone-rcvbuf 4MB]
+
+It also times cyclonedds' Python deserialisation of the reply's bytes alone, so that the
+transfer is the rest (tests/transfer.py times the same reply from Cyclone to Cyclone).
 """
 
 import argparse
@@ -44,7 +47,13 @@ def main():
     ap.add_argument("--effort", default="fast")
     ap.add_argument("--waypoints", default="turns")
     ap.add_argument("--tool-size", type=float, default=0.0, help="metres; 0: one map cell")
+    ap.add_argument("--cyclone-rcvbuf", default="", help="Cyclone's SocketReceiveBufferSize min (e.g. 4MB; default: Cyclone's, the kernel's rmem_default)")
     args = ap.parse_args()
+    if args.cyclone_rcvbuf:
+        # read when the peer's DomainParticipant is made; the kernel caps it at net.core.rmem_max
+        os.environ["CYCLONEDDS_URI"] = (
+            f'<CycloneDDS><Domain><Internal><SocketReceiveBufferSize min="{args.cyclone_rcvbuf}"/></Internal></Domain></CycloneDDS>'
+        )
     tmp = tempfile.mkdtemp(prefix="boustro-ros-bench-")
     yaml_path = write_map(tmp, args.size)
     log = open(os.path.join(tmp, "node.log"), "w")
@@ -65,9 +74,25 @@ def main():
                 break
             time.sleep(0.2)
         req = peer.Request(effort=args.effort, waypoints=args.waypoints, tool_size=args.tool_size)
+        time.sleep(0.5)
+        p.drain_paths()
         t0 = time.time()
         r = p.call(req, timeout=600)
         t_node = time.time() - t0
+        # the same path latched on rt/coverage_path (sent once the reply is acknowledged)
+        latched, _ = p.latest_path(600)
+        t_latched = time.time() - t0
+        print(f"latched rt/coverage_path received {t_latched:.3f} s after the request "
+              f"({len(latched.poses) if latched else None} poses)")
+        # the peer's own decoding: cyclonedds' Python deserialisation of the same bytes,
+        # which take() did once inside t_node
+        t0 = time.time()
+        raw = r.serialize()
+        t_ser = time.time() - t0
+        t0 = time.time()
+        peer.Response.deserialize(raw)
+        t_de = time.time() - t0
+        print(f"reply: {len(raw)} bytes of CDR; cyclonedds Python deserialize {t_de:.2f} s (serialize {t_ser:.2f} s)")
         cli_args = ["--effort", args.effort, "--waypoints", args.waypoints]
         if args.tool_size:
             cli_args += ["--tool-size", str(args.tool_size)]
