@@ -234,18 +234,8 @@ impl Blocked {
     }
 
     /// The slot of position `k`.
-    #[inline(always)]
+    #[inline]
     fn slot_at(&self, k: usize) -> usize {
-        if self.ranked.len() == 1 {
-            k
-        } else {
-            self.slot_in_blocks(k)
-        }
-    }
-
-    /// [`Blocked::slot_at`] with more than one block.
-    #[inline(never)]
-    fn slot_in_blocks(&self, k: usize) -> usize {
         let bl = self.by_rank[self.rank_of(k)];
         let o = k as u32 - bl.start;
         (if bl.rev {
@@ -256,34 +246,25 @@ impl Blocked {
     }
 
     /// The cell at position `k`.
-    #[inline(always)]
+    #[inline]
     pub(super) fn get(&self, k: usize) -> u32 {
         self.store[self.slot_at(k)]
     }
 
     /// The position of cell `c` (its first, for the start of a closed order).
-    #[inline(always)]
+    #[inline]
     pub(super) fn pos(&self, c: u32) -> Option<usize> {
         let s = self.slot[c as usize];
         if s == NONE {
-            None
-        } else if self.ranked.len() == 1 {
-            Some(s as usize)
-        } else {
-            Some(self.pos_in_blocks(s))
+            return None;
         }
-    }
-
-    /// The position of slot `s` with more than one block.
-    #[inline(never)]
-    fn pos_in_blocks(&self, s: u32) -> usize {
         let bl = self.blocks[self.owner[s as usize] as usize];
         let o = if bl.rev {
             bl.off + bl.len - 1 - s
         } else {
             s - bl.off
         };
-        (bl.start + o) as usize
+        Some((bl.start + o) as usize)
     }
 
     /// Put `cells` at positions `lo..lo + cells.len()` (a rearrangement of what is
@@ -308,27 +289,20 @@ impl Blocked {
         let e = s + len - 1;
         let (lo, hi) = if k > e { (s, k) } else { (k + 1, e) };
         if hi - lo < self.short {
-            if self.ranked.len() == 1 {
-                super::apply_chain(&mut self.store, s, len, k, rev);
-                for j in lo..=hi {
-                    self.slot[self.store[j] as usize] = j as u32;
+            let mut cells = self.read(lo, hi);
+            let m = cells.len();
+            if k > e {
+                cells.rotate_left(len);
+                if rev {
+                    cells[m - len..].reverse();
                 }
             } else {
-                let mut cells = self.read(lo, hi);
-                let m = cells.len();
-                if k > e {
-                    cells.rotate_left(len);
-                    if rev {
-                        cells[m - len..].reverse();
-                    }
-                } else {
-                    cells.rotate_right(len);
-                    if rev {
-                        cells[..len].reverse();
-                    }
+                cells.rotate_right(len);
+                if rev {
+                    cells[..len].reverse();
                 }
-                self.write(lo, &cells);
             }
+            self.write(lo, &cells);
             return (lo, hi);
         }
         // a rotation as three reversals (the chain's own one left out to reverse it)
@@ -353,16 +327,9 @@ impl Blocked {
             return;
         }
         if q - p < self.short {
-            if self.ranked.len() == 1 {
-                self.store[p..=q].reverse();
-                for s in p..=q {
-                    self.slot[self.store[s] as usize] = s as u32;
-                }
-            } else {
-                let mut cells = self.read(p, q);
-                cells.reverse();
-                self.write(p, &cells);
-            }
+            let mut cells = self.read(p, q);
+            cells.reverse();
+            self.write(p, &cells);
             return;
         }
         let r1 = self.split(p);
