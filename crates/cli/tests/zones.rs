@@ -500,9 +500,15 @@ fn keepout_strip_is_never_entered() {
             &map,
             &[&["--keepout", s(&a)][..], extra].concat(),
         );
+        let forbidden_by = |r: &Run| -> usize {
+            let z = line(&r.out, "zones ");
+            let at = z.find("keep-out ").unwrap() + "keep-out ".len();
+            z[at..].split(' ').next().unwrap().parse().unwrap()
+        };
+        let distinct = |r: &Run| r.path().into_iter().collect::<BTreeSet<_>>().len();
         assert!(
-            half.path().len() > run.path().len(),
-            "{tag}: the lower half alone leaves more to cover"
+            forbidden_by(&half) < forbidden_by(&run) && distinct(&half) > distinct(&run),
+            "{tag}: the lower half alone forbids fewer cells and leaves more to cover"
         );
     }
 }

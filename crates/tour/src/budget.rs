@@ -80,13 +80,14 @@ pub(crate) fn fast(
 /// [`QUICK_FEW_KICKS`] a cell, and above it a descent with short moves first and
 /// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, low-turn
 /// descents from that order that give [`crate::choose`] a walk with fewer turns to
-/// prefer when it is nearly as short: with a `reference` to beat and turn weight 0,
-/// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], stopping at the first walk with
-/// fewer turns than the reference's (none if the shortest has them already, or more
-/// than [`HOPELESS_TURNS`] times as many), and if none does, the reference's own order
-/// descended at turn cost [`REF_TURN`] (when the reference is within [`REF_REACH`] of
-/// the shortest); without a reference, [`DEFAULT_TURN`] alone. One neighbour table
-/// serves them all.
+/// prefer when it is nearly as short: with a `reference` to beat,
+/// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], each stopped at the first order on
+/// its way whose walk has fewer turns than the reference's, and no more once one has
+/// (none if the shortest has them already, or more than [`HOPELESS_TURNS`] times as
+/// many); if none has, the reference's own order descended at turn cost [`REF_TURN`]
+/// and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns (when the reference is
+/// within [`REF_REACH`] of the shortest); without a reference, [`DEFAULT_TURN`] alone.
+/// One neighbour table serves them all.
 pub(crate) fn quick(
     board: &Board,
     s: usize,
@@ -214,8 +215,8 @@ impl Quick<'_> {
     }
 
     /// The shortest walk (order `ids`) and, up to [`QUICK_KICKS_UPTO`] cells, the
-    /// low-turn walks: with the 5 % rule (turn weight 0) and the reference's turns to
-    /// beat, only as far as the first walk that beats them (any later one is longer),
+    /// low-turn walks: with the reference's turns to beat, only as far as the first
+    /// walk that beats them (any later one is longer),
     /// the length-side descents not at all when none could (more than
     /// [`HOPELESS_TURNS`] times its turns), and last the reference's own order.
     fn low_turn_walks(
@@ -226,9 +227,9 @@ impl Quick<'_> {
         search: &mut Search,
         walks: &mut Vec<Vec<Cell>>,
     ) {
-        let to_beat = reference
-            .filter(|_| self.opts.turn_weight == 0.0)
-            .map(|r| r.turns);
+        // (whatever the turn weight: the same candidates for every weight, so that a
+        // larger one can only pick a walk with as few turns or fewer)
+        let to_beat = reference.map(|r| r.turns);
         let (length, turns) = score(&shortest);
         let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
         let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
@@ -242,12 +243,19 @@ impl Quick<'_> {
             (None, _) => &[DEFAULT_TURN],
         };
         for &turn in descents {
-            let low = tsp::Params {
-                turn,
-                turn_links: true,
-                ..self.base
-            };
-            tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
+            match to_beat {
+                Some(below) => {
+                    self.goal_descent(&mut ids, turn, below, tsp::GoalMode::StopOnceBelow, search);
+                }
+                None => {
+                    let low = tsp::Params {
+                        turn,
+                        turn_links: true,
+                        ..self.base
+                    };
+                    tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
+                }
+            }
             let w = self.walk(&ids, search);
             let done = beaten(score(&w).1);
             walks.push(w);
@@ -277,6 +285,44 @@ impl Quick<'_> {
         };
         tsp::improve(&mut self.m, &mut rids, self.closed, &keep, 0);
         walks.push(self.walk(&rids, search));
+        // then shorter at a lower turn cost, as far as it keeps fewer turns
+        if let Some(below) = to_beat {
+            self.goal_descent(
+                &mut rids,
+                REF_SHORTEN_TURN,
+                below,
+                tsp::GoalMode::StayBelow,
+                search,
+            );
+            walks.push(self.walk(&rids, search));
+        }
+    }
+
+    /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than
+    /// `below` turns as `mode` says.
+    fn goal_descent(
+        &mut self,
+        ids: &mut [u32],
+        turn: u32,
+        below: usize,
+        mode: tsp::GoalMode,
+        search: &mut Search,
+    ) {
+        let params = tsp::Params {
+            turn,
+            turn_links: true,
+            ..self.base
+        };
+        let (board, s, opts) = (self.board, self.s, self.opts);
+        let mut walk_turns = |m: &tsp::Metric<'_>, ids: &[u32]| {
+            score(&walk_of(board, m, ids, s, opts, search, false)).1
+        };
+        let goal = tsp::TurnGoal {
+            below,
+            mode,
+            walk_turns: &mut walk_turns,
+        };
+        tsp::improve_until(&mut self.m, ids, self.closed, &params, goal);
     }
 }
 
@@ -287,6 +333,12 @@ const MID_TURN: u32 = 8;
 /// Turn cost (step-cost units) of [`quick`]'s descent from the reference's order: high
 /// enough that it keeps the reference's few turns while it removes its waste.
 const REF_TURN: u32 = 30;
+
+/// Turn cost (step-cost units) of [`quick`]'s descent after the one at [`REF_TURN`]: it
+/// shortens the reference's order further while the walk keeps fewer turns than the
+/// reference's ([`tsp::GoalMode::StayBelow`]; boxes seed 2 1.035 -> 1.015 x LB, H2
+/// 1.034 -> 1.023).
+const REF_SHORTEN_TURN: u32 = 10;
 
 /// [`quick`] descends the reference's order only when the reference is at most this many
 /// times the shortest walk's length (a descent that keeps its turns shortens it by a few

@@ -252,9 +252,9 @@ const TURN_SLACK: f64 = 0.05;
 ///   fill in between (bisecting the turn cost where one crosses the reference's turns).
 /// - `normal` (the default): the greedy constructions, the shortest improved for length
 ///   by 2-opt, Or-opt and kicks, then on maps up to 20 000 cells low-turn descents;
-///   with `turn_weight` 0 and a `reference`, these stop at the first walk with fewer
-///   turns than the reference's, and where none has, the reference's own walk is
-///   descended keeping its turns few.
+///   with a `reference`, these stop at the first walk with fewer turns than the
+///   reference's, and where none has, the reference's own walk is descended keeping
+///   its turns few (the same candidates for every `turn_weight`).
 /// - `fast`: the greedy walks alone.
 ///
 /// `cover` says which cells the walk may enter and which it covers (the others are
@@ -316,7 +316,7 @@ pub fn candidates(
 /// (the caller adds the reference walk itself to the candidates). With `turn_weight` 0,
 /// the shortest walk with fewer turns than the reference's if it is at most 5 % longer
 /// than the shortest, else the shortest; otherwise the least
-/// `length + turn_weight * turns`. Ties go to the earlier candidate; no candidate gives
+/// `length + turn_weight * turns`. Ties go to fewer turns, then to the earlier candidate; no candidate gives
 /// an empty walk.
 ///
 /// ```
@@ -341,13 +341,13 @@ pub fn choose(
         .filter(|(len, _, _)| *len <= paper_len + 1e-9)
         .collect();
     let shortest = scored.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
-    let key = |&(len, turns, _): &(f64, usize, Vec<Cell>)| -> (bool, f64) {
+    let key = |&(len, turns, _): &(f64, usize, Vec<Cell>)| -> (bool, f64, usize) {
         if turn_weight == 0.0 {
             // fewer turns than the paper's, for at most TURN_SLACK more length
             let trade = turns < paper_turns && len <= shortest * (1.0 + TURN_SLACK) + 1e-9;
-            (!trade, len)
+            (!trade, len, turns)
         } else {
-            (false, len + turn_weight * turns as f64)
+            (false, len + turn_weight * turns as f64, turns)
         }
     };
     let mut best = 0;

@@ -93,6 +93,124 @@ pub(crate) fn improve(
     seq.copy_from_slice(&done);
 }
 
+/// A turn goal for [`improve_until`]: the walk through the order must have fewer than
+/// `below` turns.
+pub(crate) struct TurnGoal<'a> {
+    /// The walk's turns must be fewer than this.
+    pub below: usize,
+    /// How the descent keeps to it.
+    pub mode: GoalMode,
+    /// The turns of the walk through an order (its cells by the metric's ids).
+    pub walk_turns: &'a mut dyn FnMut(&Metric<'_>, &[u32]) -> usize,
+}
+
+/// How [`improve_until`] keeps to a [`TurnGoal`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum GoalMode {
+    /// From an order with too many turns: stop at the first order on the way that meets
+    /// the goal. A descent with a turn cost removes turns at a cost in length, so that
+    /// order is the shortest of those it passes that meet the goal (and it comes sooner).
+    StopOnceBelow,
+    /// From an order that meets the goal, at a lower turn cost than it was made with:
+    /// moves that would bring the turns up to the goal are not made, so the descent
+    /// shortens the order as far as it can while it keeps the goal.
+    StayBelow,
+}
+
+/// Tries of [`GoalMode::StayBelow`] with a lower cap when the walk misses the goal
+/// that the order's own turns meet.
+const STAY_BELOW_TRIES: usize = 3;
+
+/// [`improve`] without kicks, kept to a turn goal ([`GoalMode`]). The order's own turns
+/// (a link longer than a step turns at both ends) stand in for the walk's during the
+/// descent; where the walk's, counted on its steps, still miss the goal, the order's
+/// cap drops by the excess: `StopOnceBelow` goes on from where it stopped,
+/// `StayBelow` starts again from the given order (after [`STAY_BELOW_TRIES`] tries it
+/// leaves the order as it was).
+pub(crate) fn improve_until(
+    m: &mut Metric<'_>,
+    seq: &mut [u32],
+    closed: bool,
+    params: &Params,
+    goal: TurnGoal<'_>,
+) {
+    if seq.len() < 3 || params.turn == 0 {
+        return improve(m, seq, closed, params, 0);
+    }
+    let cells = m.len();
+    let blocked = seq.len() >= order::BLOCKED_FROM && params.window > order::FLAT_WINDOW;
+    let run = |m: &mut Metric<'_>, seq: &[u32], goal: &mut TurnGoal<'_>, cap: usize| {
+        if blocked {
+            search_until(
+                m,
+                order::Blocked::new(seq, cells),
+                closed,
+                params,
+                goal,
+                cap,
+            )
+        } else {
+            search_until(m, order::Flat::new(seq, cells), closed, params, goal, cap)
+        }
+    };
+    let mut goal = goal;
+    match goal.mode {
+        GoalMode::StopOnceBelow => {
+            let below = goal.below;
+            let (done, _) = run(m, seq, &mut goal, below);
+            seq.copy_from_slice(&done);
+        }
+        GoalMode::StayBelow => {
+            let mut cap = goal.below;
+            for _ in 0..STAY_BELOW_TRIES {
+                let (done, order_turns) = run(m, seq, &mut goal, cap);
+                let walk = (goal.walk_turns)(m, &done);
+                if walk < goal.below {
+                    seq.copy_from_slice(&done);
+                    return;
+                }
+                cap = order_turns.saturating_sub(walk + 1 - goal.below);
+            }
+        }
+    }
+}
+
+/// [`improve_until`] on an order kept as `O` with the order's turns capped at `cap`
+/// (stopped once below it, or kept below it); returns the order where it stopped and
+/// its own turns.
+fn search_until<O: Positions>(
+    m: &mut Metric<'_>,
+    seq: O,
+    closed: bool,
+    params: &Params,
+    goal: &mut TurnGoal<'_>,
+    cap: usize,
+) -> (Vec<u32>, usize) {
+    let mut t = Tour::new(m, seq, closed, params);
+    let max_moves = 20 * t.n() + 1000;
+    if goal.mode == GoalMode::StayBelow {
+        t.turn_cap = cap;
+        t.descend(m, None, max_moves);
+        return (t.seq.to_vec(), t.turns);
+    }
+    t.stop_below = cap;
+    loop {
+        if t.turns < t.stop_below {
+            let walk = (goal.walk_turns)(m, &t.seq.to_vec());
+            if walk < goal.below {
+                break;
+            }
+            t.stop_below = t.turns.saturating_sub(walk + 1 - goal.below);
+        }
+        t.descend(m, None, max_moves);
+        if t.turns >= t.stop_below {
+            // the descent ended (no move left, or its moves spent) above the goal
+            break;
+        }
+    }
+    (t.seq.to_vec(), t.turns)
+}
+
 /// [`improve`] on an order kept as `O`; returns the improved order.
 fn search<O: Positions>(
     m: &mut Metric<'_>,
@@ -103,27 +221,7 @@ fn search<O: Positions>(
 ) -> Vec<u32> {
     let n = seq.len();
     let last = if closed { n - 2 } else { n - 1 };
-    let mut t = Tour {
-        seq,
-        last,
-        params: *params,
-        queue: VecDeque::new(),
-        queued: vec![false; m.len()],
-        turn_at: Vec::new(),
-    };
-    if params.turn > 0 {
-        t.turn_at = vec![false; m.len()];
-        for j in 1..n - 1 {
-            let c = t.seq.get(j);
-            t.turn_at[c as usize] = t.turn_here(m, j);
-        }
-    }
-    for k in 0..n - 1 {
-        if t.wasteful(m, k) {
-            let c = t.seq.get(k);
-            t.enqueue(c);
-        }
-    }
+    let mut t = Tour::new(m, seq, closed, params);
     t.descend(m, None, 20 * n + 1000);
     // a length-only order whose every link is one straight step is as short as any:
     // no kick can shorten it (kept up to date from the kicks' changes)
@@ -263,6 +361,47 @@ struct Tour<O> {
     /// With a turn cost: whether the order turns at each cell (by id; kept up to date by
     /// [`Tour::apply_tracked`]), so that moves are screened without headings.
     turn_at: Vec<bool>,
+    /// With a turn cost: how many cells `turn_at` marks.
+    turns: usize,
+    /// A descent stops once `turns` is below this (0: never).
+    stop_below: usize,
+    /// A descent makes no move that brings `turns` up to this (`usize::MAX`: none).
+    turn_cap: usize,
+}
+
+impl<O: Positions> Tour<O> {
+    /// The search state of order `seq`: its turns (with a turn cost) and every wasteful
+    /// link queued.
+    fn new(m: &mut Metric<'_>, seq: O, closed: bool, params: &Params) -> Tour<O> {
+        let n = seq.len();
+        let mut t = Tour {
+            seq,
+            last: if closed { n - 2 } else { n - 1 },
+            params: *params,
+            queue: VecDeque::new(),
+            queued: vec![false; m.len()],
+            turn_at: Vec::new(),
+            turns: 0,
+            stop_below: 0,
+            turn_cap: usize::MAX,
+        };
+        if params.turn > 0 {
+            t.turn_at = vec![false; m.len()];
+            for j in 1..n - 1 {
+                let c = t.seq.get(j);
+                let here = t.turn_here(m, j);
+                t.turn_at[c as usize] = here;
+                t.turns += usize::from(here);
+            }
+        }
+        for k in 0..n - 1 {
+            if t.wasteful(m, k) {
+                let c = t.seq.get(k);
+                t.enqueue(c);
+            }
+        }
+        t
+    }
 }
 
 /// Collects a few cells into a stack buffer.

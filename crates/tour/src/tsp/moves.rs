@@ -43,8 +43,13 @@ impl<O: Positions> Tour<O> {
                 continue;
             }
             if let Some((mv, d)) = self.find(m, i) {
-                total += d;
                 let touched = self.apply_tracked(m, mv);
+                if self.turns >= self.turn_cap {
+                    // over the cap: not made
+                    self.apply_tracked(m, self.inverse(mv));
+                    continue;
+                }
+                total += d;
                 if let Some(u) = undo.as_deref_mut() {
                     u.push(self.inverse(mv));
                 }
@@ -54,6 +59,10 @@ impl<O: Positions> Tour<O> {
                 moves += 1;
                 if moves >= max_moves {
                     self.clear_queue();
+                    break;
+                }
+                if self.turns < self.stop_below {
+                    // (the queue stays: the descent may go on from here)
                     break;
                 }
             }
@@ -129,7 +138,9 @@ impl<O: Positions> Tour<O> {
         if !self.turn_at.is_empty() {
             for &c in &touched {
                 if let Some(j) = self.pos(c) {
-                    self.turn_at[c as usize] = self.turn_here(m, j);
+                    let here = self.turn_here(m, j);
+                    let was = std::mem::replace(&mut self.turn_at[c as usize], here);
+                    self.turns = self.turns + usize::from(here) - usize::from(was);
                 }
             }
         }

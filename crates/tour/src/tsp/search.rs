@@ -89,6 +89,25 @@ impl<O: Positions> Tour<O> {
         best.map(|(_, mv)| mv)
     }
 
+    /// A lower bound on the change of the link lengths from any move of the chain at
+    /// positions `s..=e` (`s >= 1`): taking it out replaces the links `(s - 1, s)` and
+    /// `(e, e + 1)` by `(s - 1, e + 1)`, and putting it between `k` and `k + 1` adds
+    /// `d(k, x) + d(y, k + 1) - d(k, k + 1)` for its ends `x`, `y` (either way round),
+    /// which the triangle inequality bounds below by `-d(x, y)`, at least minus the sum
+    /// of the chain's own links.
+    fn removal_floor(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
+        let n = self.n();
+        let at = |j: usize| self.seq.get(j);
+        let mut floor = -(m.d(at(s - 1), at(s)) as i64);
+        if e + 1 < n {
+            floor += m.table_or_lower(at(s - 1), at(e + 1)).0 as i64 - m.d(at(e), at(e + 1)) as i64;
+        }
+        for j in s..e {
+            floor -= m.d(at(j), at(j + 1)) as i64;
+        }
+        floor
+    }
+
     /// An improving move that removes the wasteful link after position `i`.
     pub(super) fn find(&mut self, m: &mut Metric<'_>, i: usize) -> Option<(Move, i64)> {
         let w = self.params.window;
@@ -166,6 +185,10 @@ impl<O: Positions> Tour<O> {
                     continue;
                 }
                 let (x, y) = (self.seq.get(s), self.seq.get(e));
+                if self.removal_floor(m, s, e) >= slack {
+                    // no insertion can make up for taking the chain out
+                    continue;
+                }
                 let (ax, ay) = (m.adjacent(x), m.adjacent(y));
                 let mut cands = [0u32; 16];
                 let mut nc = 0;

@@ -65,6 +65,159 @@ fn closed_tours_keep_the_start_at_both_ends() {
     }
 }
 
+/// The turns of an order as [`TurnGoal::walk_turns`] reads them, here the order's own
+/// (a board of unit steps: its walk is the order).
+fn order_turns(m: &Metric<'_>, ids: &[u32]) -> usize {
+    (1..ids.len() - 1)
+        .filter(|&j| {
+            let (a, b, c) = (ids[j - 1], ids[j], ids[j + 1]);
+            let step = |x: u32, y: u32| {
+                let ((rx, cx), (ry, cy)) = (m.rc[x as usize], m.rc[y as usize]);
+                (ry - rx, cy - cx)
+            };
+            let (s1, s2) = (step(a, b), step(b, c));
+            let unit = |(dr, dc): (i32, i32)| dr.abs() <= 1 && dc.abs() <= 1;
+            !unit(s1) || !unit(s2) || s1 != s2
+        })
+        .count()
+}
+
+/// A goal that asks nothing leaves the descent as it is: `StopOnceBelow` with nothing
+/// below 0 turns and `StayBelow` with no cap give [`improve`]'s order.
+#[test]
+fn a_goal_that_asks_nothing_is_the_plain_descent() {
+    let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
+    let params = Params {
+        turn: 15,
+        turn_links: true,
+        ..Params::default()
+    };
+    let mut m = Metric::new(&b, &params);
+    let start: Vec<u32> = (0..m.len() as u32).collect();
+    let mut plain = start.clone();
+    improve(&mut m, &mut plain, false, &params, 0);
+    for (mode, below) in [
+        (GoalMode::StopOnceBelow, 0),
+        (GoalMode::StayBelow, usize::MAX),
+    ] {
+        let mut seq = start.clone();
+        let mut walk_turns = |m: &Metric<'_>, ids: &[u32]| order_turns(m, ids);
+        let goal = TurnGoal {
+            below,
+            mode,
+            walk_turns: &mut walk_turns,
+        };
+        improve_until(&mut m, &mut seq, false, &params, goal);
+        assert_eq!(seq, plain, "{mode:?}");
+    }
+}
+
+/// `StopOnceBelow` stops at the first order under the goal: its walk meets it, a
+/// goal the start order meets already changes nothing, and an order that stopped on
+/// the way keeps more turns than the full descent's (it made fewer moves).
+#[test]
+fn stop_once_below_stops_at_the_goal() {
+    let (_, b) =
+        board("..........\n..#.......\n..........\n....#.....\n..........\n.#........\n..........");
+    let params = Params {
+        turn: 15,
+        turn_links: true,
+        ..Params::default()
+    };
+    let mut m = Metric::new(&b, &params);
+    // a poor order: row-major with every third cell swapped further on (many jumps
+    // and turns)
+    let n = m.len() as u32;
+    let mut start: Vec<u32> = (0..n).collect();
+    for j in (1..n as usize - 7).step_by(3) {
+        start.swap(j, j + 7);
+    }
+    let mut full = start.clone();
+    improve(&mut m, &mut full, false, &params, 0);
+    let (from, to) = (order_turns(&m, &start), order_turns(&m, &full));
+    assert!(to + 4 < from, "the descent removes turns: {from} -> {to}");
+    let mut calls = 0;
+    let mut walk_turns = |m: &Metric<'_>, ids: &[u32]| {
+        calls += 1;
+        order_turns(m, ids)
+    };
+    let below = (from + to) / 2;
+    let mut seq = start.clone();
+    let goal = TurnGoal {
+        below,
+        mode: GoalMode::StopOnceBelow,
+        walk_turns: &mut walk_turns,
+    };
+    improve_until(&mut m, &mut seq, false, &params, goal);
+    let got = order_turns(&m, &seq);
+    assert!(got < below && got > to, "{to} < {got} < {below}");
+    assert!(calls >= 1);
+    let mut sorted = seq.clone();
+    sorted.sort_unstable();
+    assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "a permutation");
+    assert_eq!(seq[0], start[0], "the start stays first");
+    // already under the goal: nothing to do
+    let mut same = start.clone();
+    let mut walk_turns = |m: &Metric<'_>, ids: &[u32]| order_turns(m, ids);
+    let goal = TurnGoal {
+        below: from + 1,
+        mode: GoalMode::StopOnceBelow,
+        walk_turns: &mut walk_turns,
+    };
+    improve_until(&mut m, &mut same, false, &params, goal);
+    assert_eq!(same, start);
+}
+
+/// `StayBelow` shortens an order at a low turn cost without letting its walk's turns
+/// reach the goal; when the walk's turns run above the order's, the cap drops and the
+/// walk still meets the goal, and a goal it cannot keep leaves the order as it was.
+#[test]
+fn stay_below_keeps_the_goal_while_it_shortens() {
+    let (_, b) =
+        board("..........\n..#.......\n..........\n....#.....\n..........\n.#........\n..........");
+    let strict = Params {
+        turn: 60,
+        turn_links: true,
+        ..Params::default()
+    };
+    let low = Params { turn: 2, ..strict };
+    let mut m = Metric::new(&b, &strict);
+    let n = m.len() as u32;
+    // a few-turn order (row-major, always left to right, descended at a high turn cost)
+    let mut start: Vec<u32> = (0..n).collect();
+    improve(&mut m, &mut start, false, &strict, 0);
+    let mut free = start.clone();
+    improve(&mut m, &mut free, false, &low, 0);
+    let (few, many) = (order_turns(&m, &start), order_turns(&m, &free));
+    assert!(
+        many > few + 2,
+        "a low turn cost adds turns: {few} -> {many}"
+    );
+    let length = |m: &mut Metric<'_>, s: &[u32]| objective(m, s, 0);
+    for (excess, below) in [(0, many), (2, many + 2), (0, few)] {
+        let mut seq = start.clone();
+        // the walk counted with `excess` more turns than the order has
+        let mut walk_turns = |m: &Metric<'_>, ids: &[u32]| order_turns(m, ids) + excess;
+        let goal = TurnGoal {
+            below,
+            mode: GoalMode::StayBelow,
+            walk_turns: &mut walk_turns,
+        };
+        improve_until(&mut m, &mut seq, false, &low, goal);
+        let turns = order_turns(&m, &seq) + excess;
+        if below <= few + excess {
+            assert_eq!(seq, start, "below {below}: a goal it cannot keep");
+        } else {
+            assert!(turns < below, "excess {excess}: {turns} !< {below}");
+            let (before, after) = (length(&mut m, &start), length(&mut m, &seq));
+            assert!(after <= before, "below {below}: {after} > {before}");
+            if excess == 0 {
+                assert!(after < before, "below {below}: {after} !< {before}");
+            }
+        }
+    }
+}
+
 /// The moves' deltas are exact and every move undoes, on an array and on two-level
 /// lists (blocks of three cells, and one block).
 #[test]
@@ -99,19 +252,9 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             let mut seq = base.clone();
             // shuffle a little
             seq[1..=last].rotate_left((x % 7) as usize);
-            let mut t = Tour {
-                seq: make(&seq, cells),
-                last,
-                params,
-                queue: VecDeque::new(),
-                queued: vec![false; cells],
-                turn_at: vec![false; cells],
-            };
-            // the turn flags as improve keeps them
-            for j in 1..n - 1 {
-                let c = t.seq.get(j);
-                t.turn_at[c as usize] = t.turn_here(&mut m, j);
-            }
+            // the turn flags and their count as improve keeps them
+            let mut t = Tour::new(&mut m, make(&seq, cells), closed, &params);
+            assert_eq!(t.last, last);
             let r = |k: u64| (x >> k) as usize;
             let mv = if x.is_multiple_of(2) {
                 let p = 1 + r(8) % (last - 1);
@@ -153,11 +296,14 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             for (k, &c) in t.seq.to_vec()[..=last].iter().enumerate() {
                 assert_eq!(t.pos(c), Some(k));
             }
-            // the kept turn flags are the turns of the order as it is now
+            // the kept turn flags and their count are the turns of the order as it is now
+            let mut turns = 0;
             for j in 1..n - 1 {
                 let kept = t.turns_at(&mut m, j);
                 assert_eq!(kept, t.turn_here(&mut m, j), "{mv:?}: position {j}");
+                turns += usize::from(kept);
             }
+            assert_eq!(t.turns, turns, "{mv:?}");
         }
     }
     let _ = Cell::new(0, 0);
