@@ -309,18 +309,30 @@ fn deterministic() {
 #[test]
 fn turn_weight_trades_length_for_turns() {
     for c in small_families(5) {
+        // every weight above 0 chooses among the same walks, so a larger one never
+        // picks more turns; and among them are the walks of weight 0 (the 5 % rule),
+        // so none costs more than that one under the weight
+        let (_, r0, _) = run("best", &c, &PlanOptions::default());
         let mut last: Option<(f64, usize)> = None;
-        for w in [0.0, 1.0, 4.0, 16.0] {
+        for w in [0.25, 1.0, 4.0, 16.0] {
             let opts = PlanOptions {
                 turn_weight: w,
                 ..PlanOptions::default()
             };
             let (_, r, _) = run("best", &c, &opts);
-            if let Some((_, turns)) = last
-                && w > 1.0
-            {
+            if let Some((_, turns)) = last {
                 assert!(r.turns <= turns, "{} w={w}: {} > {turns}", c.name, r.turns);
             }
+            let cost = |len: f64, turns: usize| len + w * turns as f64;
+            assert!(
+                cost(r.total_path, r.turns) <= cost(r0.total_path, r0.turns) + 1e-9,
+                "{} w={w}: {} / {} costs more than weight 0's {} / {}",
+                c.name,
+                r.total_path,
+                r.turns,
+                r0.total_path,
+                r0.turns
+            );
             last = Some((r.total_path, r.turns));
         }
     }

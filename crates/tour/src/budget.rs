@@ -86,8 +86,9 @@ pub(crate) fn fast(
 /// (none if the shortest has them already, or more than [`HOPELESS_TURNS`] times as
 /// many); if none has, the reference's own order descended at turn cost [`REF_TURN`]
 /// and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns (when the reference is
-/// within [`REF_REACH`] of the shortest); without a reference, [`DEFAULT_TURN`] alone.
-/// One neighbour table serves them all.
+/// within [`REF_REACH`] of the shortest); without a reference or with a turn weight,
+/// also the shortest order descended at [`DEFAULT_TURN`] in full (so every weight above
+/// 0 chooses among the same walks). One neighbour table serves them all.
 pub(crate) fn quick(
     board: &Board,
     s: usize,
@@ -215,49 +216,63 @@ impl Quick<'_> {
     }
 
     /// The shortest walk (order `ids`) and, up to [`QUICK_KICKS_UPTO`] cells, the
-    /// low-turn walks: with the reference's turns to beat, only as far as the first
-    /// walk that beats them (any later one is longer),
-    /// the length-side descents not at all when none could (more than
-    /// [`HOPELESS_TURNS`] times its turns), and last the reference's own order.
+    /// low-turn walks: with the reference's turns to beat, [`Quick::goal_walks`]; without
+    /// a reference, or with a turn weight (which trades turns whether or not the
+    /// reference's are beaten), also the order descended at [`DEFAULT_TURN`] in full.
     fn low_turn_walks(
         &mut self,
-        mut ids: Vec<u32>,
+        ids: Vec<u32>,
         shortest: Vec<Cell>,
         reference: Option<Reference<'_>>,
         search: &mut Search,
         walks: &mut Vec<Vec<Cell>>,
     ) {
-        // (whatever the turn weight: the same candidates for every weight, so that a
-        // larger one can only pick a walk with as few turns or fewer)
-        let to_beat = reference.map(|r| r.turns);
+        let small = self.board.targets <= QUICK_KICKS_UPTO;
+        let plain =
+            (small && (reference.is_none() || self.opts.turn_weight > 0.0)).then(|| ids.clone());
+        match reference {
+            Some(r) if small => self.goal_walks(ids, shortest, r, search, walks),
+            _ => walks.push(shortest),
+        }
+        if let Some(mut ids) = plain {
+            let low = tsp::Params {
+                turn: DEFAULT_TURN,
+                turn_links: true,
+                ..self.base
+            };
+            tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
+            walks.push(self.walk(&ids, search));
+        }
+    }
+
+    /// The shortest walk (order `ids`) and walks with fewer turns than the reference's
+    /// to prefer when nearly as short: descents at [`MID_TURN`] and then
+    /// [`DEFAULT_TURN`], each stopped at the first order whose walk beats them, and no
+    /// more once one has (none if the shortest beats them already, or has more than
+    /// [`HOPELESS_TURNS`] times as many); then, if none has, the reference's own order.
+    fn goal_walks(
+        &mut self,
+        mut ids: Vec<u32>,
+        shortest: Vec<Cell>,
+        reference: Reference<'_>,
+        search: &mut Search,
+        walks: &mut Vec<Vec<Cell>>,
+    ) {
+        let below = reference.turns;
         let (length, turns) = score(&shortest);
-        let beaten = |t: usize| to_beat.is_some_and(|b| t < b);
-        let hopeless = to_beat.is_some_and(|b| turns > HOPELESS_TURNS * b);
         walks.push(shortest);
-        if self.board.targets > QUICK_KICKS_UPTO || beaten(turns) {
+        if turns < below {
             return;
         }
-        let descents: &[u32] = match (to_beat, hopeless) {
-            (Some(_), true) => &[],
-            (Some(_), false) => &[MID_TURN, DEFAULT_TURN],
-            (None, _) => &[DEFAULT_TURN],
+        let descents: &[u32] = if turns > HOPELESS_TURNS * below {
+            &[]
+        } else {
+            &[MID_TURN, DEFAULT_TURN]
         };
         for &turn in descents {
-            match to_beat {
-                Some(below) => {
-                    self.goal_descent(&mut ids, turn, below, tsp::GoalMode::StopOnceBelow, search);
-                }
-                None => {
-                    let low = tsp::Params {
-                        turn,
-                        turn_links: true,
-                        ..self.base
-                    };
-                    tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
-                }
-            }
+            self.goal_descent(&mut ids, turn, below, tsp::GoalMode::StopOnceBelow, search);
             let w = self.walk(&ids, search);
-            let done = beaten(score(&w).1);
+            let done = score(&w).1 < below;
             walks.push(w);
             if done {
                 return;
@@ -266,15 +281,13 @@ impl Quick<'_> {
         // still none: the reference's own order, its waste removed at a turn cost that
         // keeps its few turns, when it is near enough to the shortest for that to come
         // within the 5 % rule
-        let Some(r) = reference
-            .filter(|r| to_beat.is_some() && !r.walk.is_empty() && r.length <= REF_REACH * length)
-        else {
+        if reference.walk.is_empty() || reference.length > REF_REACH * length {
             return;
-        };
+        }
         let mut rids = order_of(
             self.board,
             &self.m,
-            &hint_walk(self.board, r.walk, self.s),
+            &hint_walk(self.board, reference.walk, self.s),
             self.opts,
             false,
         );
@@ -286,16 +299,14 @@ impl Quick<'_> {
         tsp::improve(&mut self.m, &mut rids, self.closed, &keep, 0);
         walks.push(self.walk(&rids, search));
         // then shorter at a lower turn cost, as far as it keeps fewer turns
-        if let Some(below) = to_beat {
-            self.goal_descent(
-                &mut rids,
-                REF_SHORTEN_TURN,
-                below,
-                tsp::GoalMode::StayBelow,
-                search,
-            );
-            walks.push(self.walk(&rids, search));
-        }
+        self.goal_descent(
+            &mut rids,
+            REF_SHORTEN_TURN,
+            below,
+            tsp::GoalMode::StayBelow,
+            search,
+        );
+        walks.push(self.walk(&rids, search));
     }
 
     /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than

@@ -254,7 +254,9 @@ const TURN_SLACK: f64 = 0.05;
 ///   by 2-opt, Or-opt and kicks, then on maps up to 20 000 cells low-turn descents;
 ///   with a `reference`, these stop at the first walk with fewer turns than the
 ///   reference's, and where none has, the reference's own walk is descended keeping
-///   its turns few (the same candidates for every `turn_weight`).
+///   its turns few; with a `turn_weight` (or no reference) also the shortest order
+///   descended at a turn cost in full, so that every weight above 0 chooses among the
+///   same walks and a larger one never picks more turns.
 /// - `fast`: the greedy walks alone.
 ///
 /// `cover` says which cells the walk may enter and which it covers (the others are
