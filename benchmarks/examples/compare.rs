@@ -865,14 +865,45 @@ fn best_report(results: &[Vec<Outcome>], i: usize) -> Option<&Report> {
     }
 }
 
+/// The length of `best`'s walk at `Effort::Thorough` (`--effort thorough`) with turn
+/// weight `turn_weight`, `None` if it failed or its walk is not valid (untimed).
+fn thorough_length(c: &Case, turn_weight: f64) -> Option<f64> {
+    let opts = PlanOptions {
+        effort: Effort::Thorough,
+        turn_weight,
+        ..PlanOptions::default()
+    };
+    let plan = planner("best")?.plan(&c.grid, c.start, &opts).ok()?;
+    let walked: f64 = plan.path.cells.windows(2).map(|w| w[0].euclidean(w[1])).sum();
+    validate(&c.grid, &plan.path, walked)
+        .is_valid()
+        .then_some(walked)
+}
+
+/// A map's Held-Karp bound and the lengths of `best` at the thorough effort: the walk
+/// it returns (turn weight 0: the 5 % rule) and the shortest it found (a turn weight
+/// of [`TIE_BREAK_WEIGHT`]).
+#[derive(Clone, Copy, Default)]
+struct Optimum {
+    bound: Option<f64>,
+    thorough: Option<f64>,
+    thorough_shortest: Option<f64>,
+}
+
+/// A turn weight that only breaks ties in length: with it `best` returns the shortest
+/// of its candidates (every effort searches the same candidates for every weight above 0).
+const TIE_BREAK_WEIGHT: f64 = 1e-6;
+
 /// The Held-Karp bound of every map but the trees (exact there already) with at most
-/// [`HELD_KARP_MAX_CELLS`] reachable cells, `best`'s length setting the step size; on
-/// two threads, after the timed runs.
-fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Option<f64>> {
+/// [`HELD_KARP_MAX_CELLS`] reachable cells, `best`'s length setting the step size, and
+/// `best`'s length there at the thorough effort; on two threads, after the timed runs.
+fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Optimum> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
-    let out: Vec<std::sync::Mutex<Option<f64>>> =
-        cases.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let out: Vec<std::sync::Mutex<Optimum>> = cases
+        .iter()
+        .map(|_| std::sync::Mutex::new(Optimum::default()))
+        .collect();
     std::thread::scope(|scope| {
         for _ in 0..2 {
             scope.spawn(|| {
@@ -885,14 +916,21 @@ fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Option<f64>
                     let Some(r) = best_report(results, i) else {
                         continue;
                     };
-                    let b = held_karp_bound(
+                    let bound = held_karp_bound(
                         &c.grid,
                         c.start,
                         Connectivity::Eight,
                         r.total_path,
                         HK_ROUNDS,
                     );
-                    *out[i].lock().expect("no panic holds it") = b;
+                    let thorough = bound.and_then(|_| thorough_length(c, 0.0));
+                    let thorough_shortest =
+                        bound.and_then(|_| thorough_length(c, TIE_BREAK_WEIGHT));
+                    *out[i].lock().expect("no panic holds it") = Optimum {
+                        bound,
+                        thorough,
+                        thorough_shortest,
+                    };
                 }
             });
         }
@@ -908,7 +946,7 @@ fn optimum_section(
     w: &mut String,
     cases: &[Case],
     results: &[Vec<Outcome>],
-    bounds: &[Option<f64>],
+    bounds: &[Optimum],
 ) {
     let _ = writeln!(
         w,
@@ -917,15 +955,15 @@ fn optimum_section(
     );
     let _ = writeln!(
         w,
-        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK (nor than LB'; the ascent can stop a little below LB'). So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below max(HK, LB') / LB cannot be met by any planner. Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
+        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK (nor than LB'; the ascent can stop a little below LB'). So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below max(HK, LB') / LB cannot be met by any planner. `thorough / HK`: `best` at `--effort thorough` (`Effort::Thorough`, untimed), the walk it returns (by the 5 % rule it may be up to 5 % longer than the shortest it found, for fewer turns than `paper`'s) and, in brackets, the shortest it found (`--turn-weight 0.000001`). Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
     );
     let _ = writeln!(
         w,
-        "| map | cells | LB' / LB | HK / LB | best / LB | best / HK | paper / HK | target | |\n|---|---:|---:|---:|---:|---:|---:|---:|---|"
+        "| map | cells | LB' / LB | HK / LB | best / LB | best / HK | thorough / HK | paper / HK | target | |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     let paper = WHO.iter().position(|&x| x == Who::Ours("paper"));
     for (i, c) in cases.iter().enumerate() {
-        let (Some(hk), Some(b)) = (bounds[i], best_report(results, i)) else {
+        let (Some(hk), Some(b)) = (bounds[i].bound, best_report(results, i)) else {
             continue;
         };
         let lb = b.lower_bound;
@@ -950,13 +988,18 @@ fn optimum_section(
         let (t, v) = verdict.split_once(": ").unwrap_or(("-", ""));
         let _ = writeln!(
             w,
-            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {t} | {v} |",
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {t} | {v} |",
             c.name,
             b.reachable_cells,
             lb2 / lb,
             hk / lb,
             b.length_over_lower_bound,
             b.total_path / hk,
+            match (bounds[i].thorough, bounds[i].thorough_shortest) {
+                (Some(t), Some(u)) => format!("{:.3} ({:.3})", t / hk, u / hk),
+                (Some(t), None) => format!("{:.3}", t / hk),
+                _ => "-".to_string(),
+            },
             paper_len.map_or("-".to_string(), |p| format!("{:.3}", p / hk)),
         );
     }
