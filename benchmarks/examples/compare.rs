@@ -865,27 +865,34 @@ fn best_report(results: &[Vec<Outcome>], i: usize) -> Option<&Report> {
     }
 }
 
-/// The length of `best`'s walk at `Effort::Thorough` (`--effort thorough`) with turn
-/// weight `turn_weight`, `None` if it failed or its walk is not valid (untimed).
-fn thorough_length(c: &Case, turn_weight: f64) -> Option<f64> {
+/// The length of `best`'s walk at `effort` with turn weight `turn_weight`, `None` if it
+/// failed or its walk is not valid (untimed).
+fn best_length(c: &Case, effort: Effort, turn_weight: f64) -> Option<f64> {
     let opts = PlanOptions {
-        effort: Effort::Thorough,
+        effort,
         turn_weight,
         ..PlanOptions::default()
     };
     let plan = planner("best")?.plan(&c.grid, c.start, &opts).ok()?;
-    let walked: f64 = plan.path.cells.windows(2).map(|w| w[0].euclidean(w[1])).sum();
+    let walked: f64 = plan
+        .path
+        .cells
+        .windows(2)
+        .map(|w| w[0].euclidean(w[1]))
+        .sum();
     validate(&c.grid, &plan.path, walked)
         .is_valid()
         .then_some(walked)
 }
 
-/// A map's Held-Karp bound and the lengths of `best` at the thorough effort: the walk
-/// it returns (turn weight 0: the 5 % rule) and the shortest it found (a turn weight
-/// of [`TIE_BREAK_WEIGHT`]).
+/// A map's Held-Karp bound, the length of the shortest walk `best` found at the
+/// default effort (a turn weight of [`TIE_BREAK_WEIGHT`]; it returns another by the 5 %
+/// rule), and the lengths at the thorough effort: the walk it returns (turn weight 0)
+/// and the shortest it found.
 #[derive(Clone, Copy, Default)]
 struct Optimum {
     bound: Option<f64>,
+    shortest: Option<f64>,
     thorough: Option<f64>,
     thorough_shortest: Option<f64>,
 }
@@ -923,13 +930,13 @@ fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Optimum> {
                         r.total_path,
                         HK_ROUNDS,
                     );
-                    let thorough = bound.and_then(|_| thorough_length(c, 0.0));
-                    let thorough_shortest =
-                        bound.and_then(|_| thorough_length(c, TIE_BREAK_WEIGHT));
+                    let length =
+                        |effort, weight| bound.and_then(|_| best_length(c, effort, weight));
                     *out[i].lock().expect("no panic holds it") = Optimum {
                         bound,
-                        thorough,
-                        thorough_shortest,
+                        shortest: length(Effort::Normal, TIE_BREAK_WEIGHT),
+                        thorough: length(Effort::Thorough, 0.0),
+                        thorough_shortest: length(Effort::Thorough, TIE_BREAK_WEIGHT),
                     };
                 }
             });
@@ -940,14 +947,18 @@ fn held_karp_bounds(cases: &[Case], results: &[Vec<Outcome>]) -> Vec<Optimum> {
         .collect()
 }
 
+/// `chosen / hk (shortest / hk)`, as far as they are known.
+fn ratio_and_shortest(chosen: Option<f64>, shortest: Option<f64>, hk: f64) -> String {
+    match (chosen, shortest) {
+        (Some(t), Some(u)) => format!("{:.3} ({:.3})", t / hk, u / hk),
+        (Some(t), None) => format!("{:.3}", t / hk),
+        _ => "-".to_string(),
+    }
+}
+
 /// How far `best` (and `paper`) are from the optimum, by the Held-Karp lower bound, and
 /// which length targets no walk can meet.
-fn optimum_section(
-    w: &mut String,
-    cases: &[Case],
-    results: &[Vec<Outcome>],
-    bounds: &[Optimum],
-) {
+fn optimum_section(w: &mut String, cases: &[Case], results: &[Vec<Outcome>], bounds: &[Optimum]) {
     let _ = writeln!(
         w,
         "## How far from the optimum
@@ -955,7 +966,7 @@ fn optimum_section(
     );
     let _ = writeln!(
         w,
-        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK (nor than LB'; the ascent can stop a little below LB'). So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below max(HK, LB') / LB cannot be met by any planner. `thorough / HK`: `best` at `--effort thorough` (`Effort::Thorough`, untimed), the walk it returns (by the 5 % rule it may be up to 5 % longer than the shortest it found, for fewer turns than `paper`'s) and, in brackets, the shortest it found (`--turn-weight 0.000001`). Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
+        "LB and LB' can be far below the shortest cover walk. The Held-Karp bound HK (`boustro::metrics::held_karp_bound`, {HK_ROUNDS} rounds of subgradient ascent on the 1-tree relaxation of the open travelling-salesman path through the cells under the geodesic metric) is a certified lower bound that sees every kind of waste; no walk is shorter than HK (nor than LB'; the ascent can stop a little below LB'). So `best / HK` bounds how much shorter any walk could be than `best`'s, and a target below max(HK, LB') / LB cannot be met by any planner. `best / HK`: the walk `best` returns at the default effort (by the 5 % rule it may be up to 5 % longer than the shortest it found, for fewer turns than `paper`'s) and, in brackets, the shortest it found (`--turn-weight 0.000001`, untimed); `thorough / HK` the same at `--effort thorough` (`Effort::Thorough`, untimed). Maps of up to {HELD_KARP_MAX_CELLS} reachable cells; tree mazes are left out (LB' is their optimum).\n"
     );
     let _ = writeln!(
         w,
@@ -988,18 +999,14 @@ fn optimum_section(
         let (t, v) = verdict.split_once(": ").unwrap_or(("-", ""));
         let _ = writeln!(
             w,
-            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {t} | {v} |",
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {t} | {v} |",
             c.name,
             b.reachable_cells,
             lb2 / lb,
             hk / lb,
             b.length_over_lower_bound,
-            b.total_path / hk,
-            match (bounds[i].thorough, bounds[i].thorough_shortest) {
-                (Some(t), Some(u)) => format!("{:.3} ({:.3})", t / hk, u / hk),
-                (Some(t), None) => format!("{:.3}", t / hk),
-                _ => "-".to_string(),
-            },
+            ratio_and_shortest(Some(b.total_path), bounds[i].shortest, hk),
+            ratio_and_shortest(bounds[i].thorough, bounds[i].thorough_shortest, hk),
             paper_len.map_or("-".to_string(), |p| format!("{:.3}", p / hk)),
         );
     }

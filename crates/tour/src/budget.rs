@@ -84,9 +84,9 @@ pub(crate) fn fast(
 /// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], each stopped at the first order on
 /// its way whose walk has fewer turns than the reference's, and no more once one has
 /// (none if the shortest has them already, or more than [`HOPELESS_TURNS`] times as
-/// many); if none has, the reference's own order descended at turn cost [`REF_TURN`]
-/// and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns (when the reference is
-/// within [`REF_REACH`] of the shortest); without a reference or with a turn weight,
+/// many); if none has, the reference's own order (when the reference is within
+/// [`REF_REACH`] of the shortest) and a row sweep's, each descended at turn cost
+/// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns; without a reference or with a turn weight,
 /// also the shortest order descended at [`DEFAULT_TURN`] in full (so every weight above
 /// 0 chooses among the same walks). One neighbour table serves them all.
 pub(crate) fn quick(
@@ -249,7 +249,8 @@ impl Quick<'_> {
     /// to prefer when nearly as short: descents at [`MID_TURN`] and then
     /// [`DEFAULT_TURN`], each stopped at the first order whose walk beats them, and no
     /// more once one has (none if the shortest beats them already, or has more than
-    /// [`HOPELESS_TURNS`] times as many); then, if none has, the reference's own order.
+    /// [`HOPELESS_TURNS`] times as many); then, if none has, the reference's own order
+    /// and a row sweep's, kept to few turns.
     fn goal_walks(
         &mut self,
         mut ids: Vec<u32>,
@@ -278,35 +279,33 @@ impl Quick<'_> {
                 return;
             }
         }
-        // still none: the reference's own order, its waste removed at a turn cost that
-        // keeps its few turns, when it is near enough to the shortest for that to come
-        // within the 5 % rule
-        if reference.walk.is_empty() || reference.length > REF_REACH * length {
-            return;
+        // still none: orders with few turns of their own, their waste removed at a turn
+        // cost that keeps their turns few, then shortened at a lower one while they keep
+        // fewer than the reference's: the reference's own (when near enough to the
+        // shortest for that to come within the 5 % rule) and a row sweep
+        let mut few = Vec::with_capacity(2);
+        if !reference.walk.is_empty() && reference.length <= REF_REACH * length {
+            few.push(hint_walk(self.board, reference.walk, self.s));
         }
-        let mut rids = order_of(
-            self.board,
-            &self.m,
-            &hint_walk(self.board, reference.walk, self.s),
-            self.opts,
-            false,
-        );
-        let keep = tsp::Params {
-            turn: REF_TURN,
-            turn_links: true,
-            ..self.base
-        };
-        tsp::improve(&mut self.m, &mut rids, self.closed, &keep, 0);
-        walks.push(self.walk(&rids, search));
-        // then shorter at a lower turn cost, as far as it keeps fewer turns
-        self.goal_descent(
-            &mut rids,
-            REF_SHORTEN_TURN,
-            below,
-            tsp::GoalMode::StayBelow,
-            search,
-        );
-        walks.push(self.walk(&rids, search));
+        few.push(sweep::walk(self.board, self.s, search));
+        for w in few {
+            let mut ids = order_of(self.board, &self.m, &w, self.opts, false);
+            let keep = tsp::Params {
+                turn: REF_TURN,
+                turn_links: true,
+                ..self.base
+            };
+            tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
+            walks.push(self.walk(&ids, search));
+            self.goal_descent(
+                &mut ids,
+                REF_SHORTEN_TURN,
+                below,
+                tsp::GoalMode::StayBelow,
+                search,
+            );
+            walks.push(self.walk(&ids, search));
+        }
     }
 
     /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than
