@@ -281,15 +281,24 @@ impl Quick<'_> {
         }
         // still none: orders with few turns of their own, their waste removed at a turn
         // cost that keeps their turns few, then shortened at a lower one while they keep
-        // fewer than the reference's: the reference's own (when near enough to the
-        // shortest for that to come within the 5 % rule) and a row sweep
+        // fewer than the reference's: the reference's own and a row sweep's, each when
+        // near enough to the shortest for that to come within the 5 % rule
         let mut few = Vec::with_capacity(2);
         if !reference.walk.is_empty() && reference.length <= REF_REACH * length {
-            few.push(hint_walk(self.board, reference.walk, self.s));
+            few.push(order_of(
+                self.board,
+                &self.m,
+                &hint_walk(self.board, reference.walk, self.s),
+                self.opts,
+                false,
+            ));
         }
-        few.push(sweep::walk(self.board, self.s, search));
-        for w in few {
-            let mut ids = order_of(self.board, &self.m, &w, self.opts, false);
+        let sweep = sweep::walk(self.board, self.s, search);
+        let sweep = order_of(self.board, &self.m, &sweep, self.opts, false);
+        if score(&self.walk(&sweep, search)).0 <= REF_REACH * length {
+            few.push(sweep);
+        }
+        for mut ids in few {
             let keep = tsp::Params {
                 turn: REF_TURN,
                 turn_links: true,
@@ -350,9 +359,10 @@ const REF_TURN: u32 = 30;
 /// 1.034 -> 1.023).
 const REF_SHORTEN_TURN: u32 = 10;
 
-/// [`quick`] descends the reference's order only when the reference is at most this many
-/// times the shortest walk's length (a descent that keeps its turns shortens it by a few
-/// per cent, so a longer one cannot come within [`crate::choose`]'s 5 % rule).
+/// [`quick`] descends the reference's order (or a row sweep's) only when its walk is at
+/// most this many times the shortest walk's length (the descents that keep its turns
+/// shorten it by a few per cent, or on random 10 % maps by up to a tenth, and a walk
+/// from farther does not come within [`crate::choose`]'s 5 % rule).
 const REF_REACH: f64 = 1.15;
 
 /// [`quick`] tries no low-turn descent when the shortest walk has more than this many
