@@ -374,3 +374,40 @@ fn targets_met_on_mazes_and_fewer_turns() {
         rb.length_over_lower_bound
     );
 }
+
+/// The 5 % rule on the robot maps and a seed of every family: the walk returned is the
+/// shortest found (`--turn-weight` 0.000001 returns that), or at most 5 % longer with
+/// fewer turns than `paper`'s; on the depot at 0.3 m, where the shortest walk has about
+/// five times `paper`'s turns, a few-turn order (a row sweep's) gives one.
+#[test]
+fn longer_than_the_shortest_only_for_fewer_turns_than_paper() {
+    let shortest_opts = PlanOptions {
+        turn_weight: 1e-6,
+        ..PlanOptions::default()
+    };
+    for c in robot_maps().into_iter().chain(small_families(2)) {
+        let (_, r, _) = run("best", &c, &PlanOptions::default());
+        let (_, s, _) = run("best", &c, &shortest_opts);
+        let (_, p, _) = run("paper", &c, &PlanOptions::default());
+        assert!(
+            r.total_path <= 1.05 * s.total_path + 1e-9,
+            "{}: {} > 1.05 x {}",
+            c.name,
+            r.total_path,
+            s.total_path
+        );
+        if r.total_path > s.total_path + 1e-9 {
+            assert!(r.turns < p.turns, "{}: {} >= {}", c.name, r.turns, p.turns);
+        }
+        if c.name == "depot.yaml at 0.3 m" {
+            assert!(
+                r.turns < p.turns && s.turns > 2 * p.turns,
+                "{}: best {} / shortest {} / paper {} turns",
+                c.name,
+                r.turns,
+                s.turns,
+                p.turns
+            );
+        }
+    }
+}
