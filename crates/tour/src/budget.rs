@@ -235,11 +235,7 @@ impl Quick<'_> {
             _ => walks.push(shortest),
         }
         if let Some(mut ids) = plain {
-            let low = tsp::Params {
-                turn: DEFAULT_TURN,
-                turn_links: true,
-                ..self.base
-            };
+            let low = self.low_turn(DEFAULT_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
             walks.push(self.walk(&ids, search));
         }
@@ -299,11 +295,7 @@ impl Quick<'_> {
             few.push(sweep);
         }
         for mut ids in few {
-            let keep = tsp::Params {
-                turn: REF_TURN,
-                turn_links: true,
-                ..self.base
-            };
+            let keep = self.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
             walks.push(self.walk(&ids, search));
             self.goal_descent(
@@ -317,6 +309,15 @@ impl Quick<'_> {
         }
     }
 
+    /// The local search's parameters at turn cost `turn`, moves starting at turns too.
+    fn low_turn(&self, turn: u32) -> tsp::Params {
+        tsp::Params {
+            turn,
+            turn_links: true,
+            ..self.base
+        }
+    }
+
     /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than
     /// `below` turns as `mode` says.
     fn goal_descent(
@@ -327,11 +328,7 @@ impl Quick<'_> {
         mode: tsp::GoalMode,
         search: &mut Search,
     ) {
-        let params = tsp::Params {
-            turn,
-            turn_links: true,
-            ..self.base
-        };
+        let params = self.low_turn(turn);
         let (board, s, opts) = (self.board, self.s, self.opts);
         let mut walk_turns = |m: &tsp::Metric<'_>, ids: &[u32]| {
             score(&walk_of(board, m, ids, s, opts, search, false)).1
