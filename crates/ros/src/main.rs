@@ -12,7 +12,7 @@ use boustro_ros::msg::{
     MultiArrayLayout, OccupancyGrid, Path, PoseWithCovarianceStamped, UInt8MultiArray,
 };
 use boustro_ros::params::{self, RosArgs, Settings, split_args};
-use boustro_ros::plan::{Defaults, StartPose, respond};
+use boustro_ros::plan::{Defaults, PlanDefaults, StartPose, respond};
 use clap::parser::ValueSource;
 use clap::{ArgMatches, CommandFactory, FromArgMatches, Parser, ValueEnum};
 use ros2_client::qos::{Durability, History};
@@ -132,17 +132,19 @@ impl Args {
     /// The settings the options give, before any ROS parameter.
     fn settings(&self) -> Settings {
         Settings {
-            tool_size_m: self.tool_size,
-            inflate_m: self.inflate,
-            planner: self.planner.clone(),
-            effort: self.effort,
-            connectivity: match self.connectivity {
-                Conn::Eight => Connectivity::Eight,
-                Conn::Four => Connectivity::Four,
-            },
-            waypoints: match self.waypoints {
-                WaypointsArg::All => WaypointMode::All,
-                WaypointsArg::Turns => WaypointMode::Turns,
+            plan: PlanDefaults {
+                tool_size_m: self.tool_size,
+                inflate_m: self.inflate,
+                planner: self.planner.clone(),
+                effort: self.effort,
+                connectivity: match self.connectivity {
+                    Conn::Eight => Connectivity::Eight,
+                    Conn::Four => Connectivity::Four,
+                },
+                waypoints: match self.waypoints {
+                    WaypointsArg::All => WaypointMode::All,
+                    WaypointsArg::Turns => WaypointMode::Turns,
+                },
             },
             unknown: match self.unknown {
                 UnknownArg::Obstacle => UnknownCells::Obstacle,
@@ -275,11 +277,11 @@ fn configure(args: &Args, matches: &ArgMatches, ros: &RosArgs) -> Result<Config>
             "boustro-ros-node: note: --ros-args {a} has no effect (the node logs to stderr)"
         ));
     }
-    if boustro::planner(&settings.planner).is_none() {
+    if boustro::planner(&settings.plan.planner).is_none() {
         let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
         anyhow::bail!(
             "unknown planner {:?} (expected one of: {})",
-            settings.planner,
+            settings.plan.planner,
             known.join(", ")
         );
     }
@@ -349,12 +351,7 @@ fn run(cfg: Config) -> Result<std::convert::Infallible> {
         unknown: s.unknown,
     };
     let mut defaults = Defaults {
-        tool_size_m: s.tool_size_m,
-        inflate_m: s.inflate_m,
-        planner: s.planner.clone(),
-        effort: s.effort,
-        connectivity: s.connectivity,
-        waypoints: s.waypoints,
+        plan: s.plan.clone(),
         frame_id: "map".to_string(),
         map_topic: cfg.map_topic.clone(),
         start: None,

@@ -14,14 +14,15 @@
 //! for p in ros.parameters("/boustro_coverage").unwrap() {
 //!     settings.apply(&p).unwrap();
 //! }
-//! assert_eq!(settings.tool_size_m, Some(0.3));
+//! assert_eq!(settings.plan.tool_size_m, Some(0.3));
 //! let map = ros.resolve("map_topic", &settings.map_topic, "/", "boustro_coverage").unwrap();
 //! assert_eq!(map.name, "/robot/map");
 //! ```
 
+use crate::plan::PlanDefaults;
+use boustro::Connectivity;
 use boustro::output::WaypointMode;
 use boustro::robot::UnknownCells;
-use boustro::{Connectivity, Effort};
 use serde::de::{Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -816,18 +817,9 @@ impl<'de> Deserialize<'de> for Yaml {
 /// The node's settings: its command-line options, then its ROS parameters over them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
-    /// `tool_size`, metres; `None`: one map cell.
-    pub tool_size_m: Option<f64>,
-    /// `inflate`, metres; `None`: none.
-    pub inflate_m: Option<f64>,
-    /// `planner`.
-    pub planner: String,
-    /// `effort`.
-    pub effort: Effort,
-    /// `connectivity`.
-    pub connectivity: Connectivity,
-    /// `waypoints`.
-    pub waypoints: WaypointMode,
+    /// `tool_size`, `inflate`, `planner`, `effort`, `connectivity`, `waypoints`: what a
+    /// request leaves empty.
+    pub plan: PlanDefaults,
     /// `unknown`.
     pub unknown: UnknownCells,
     /// `occupied_thresh`.
@@ -852,12 +844,7 @@ impl Default for Settings {
     /// The defaults of the command-line options.
     fn default() -> Self {
         Settings {
-            tool_size_m: None,
-            inflate_m: None,
-            planner: boustro::DEFAULT_PLANNER.to_string(),
-            effort: Effort::Normal,
-            connectivity: Connectivity::Eight,
-            waypoints: WaypointMode::All,
+            plan: PlanDefaults::default(),
             unknown: UnknownCells::Obstacle,
             occupied_thresh: DEFAULT_OCCUPIED_THRESH,
             free_thresh: DEFAULT_FREE_THRESH,
@@ -903,23 +890,23 @@ impl Settings {
             _ => Err(wrong(expected.to_string())),
         };
         match p.name.as_str() {
-            "tool_size" => self.tool_size_m = Some(double()?).filter(|&v| v != 0.0),
-            "inflate" => self.inflate_m = Some(double()?).filter(|&v| v != 0.0),
+            "tool_size" => self.plan.tool_size_m = Some(double()?).filter(|&v| v != 0.0),
+            "inflate" => self.plan.inflate_m = Some(double()?).filter(|&v| v != 0.0),
             "planner" => {
                 let s = string()?;
                 if boustro::planner(&s).is_none() {
                     let known: Vec<_> = boustro::planners().iter().map(|p| p.name()).collect();
                     return Err(wrong(format!("one of: {}", known.join(", "))));
                 }
-                self.planner = s;
+                self.plan.planner = s;
             }
             "effort" => {
-                self.effort = string()?
+                self.plan.effort = string()?
                     .parse()
                     .map_err(|_: String| wrong(expected.to_string()))?
             }
             "connectivity" => {
-                self.connectivity = match &p.value {
+                self.plan.connectivity = match &p.value {
                     ParamValue::Integer(8) => Connectivity::Eight,
                     ParamValue::Integer(4) => Connectivity::Four,
                     ParamValue::String(s) if s == "8" => Connectivity::Eight,
@@ -928,7 +915,7 @@ impl Settings {
                 }
             }
             "waypoints" => {
-                self.waypoints = match string()?.as_str() {
+                self.plan.waypoints = match string()?.as_str() {
                     "all" => WaypointMode::All,
                     "turns" => WaypointMode::Turns,
                     _ => return Err(wrong(expected.to_string())),

@@ -15,21 +15,43 @@ use boustro::{Cell, Connectivity, Effort, PlanOptions, Zones};
 use std::fmt::Write as _;
 use std::time::Instant;
 
+/// What a request plans with where it leaves a field empty: the node's options (or its
+/// ROS parameters), shared by [`Defaults`] and [`crate::params::Settings`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanDefaults {
+    /// `--tool-size` / `tool_size`, metres; `None`: one map cell.
+    pub tool_size_m: Option<f64>,
+    /// `--inflate` / `inflate`, metres; `None`: none.
+    pub inflate_m: Option<f64>,
+    /// `--planner` / `planner`.
+    pub planner: String,
+    /// `--effort` / `effort`.
+    pub effort: Effort,
+    /// `--connectivity` / `connectivity`.
+    pub connectivity: Connectivity,
+    /// `--waypoints` / `waypoints`.
+    pub waypoints: WaypointMode,
+}
+
+impl Default for PlanDefaults {
+    /// The defaults of the command-line options.
+    fn default() -> Self {
+        PlanDefaults {
+            tool_size_m: None,
+            inflate_m: None,
+            planner: boustro::DEFAULT_PLANNER.to_string(),
+            effort: Effort::Normal,
+            connectivity: Connectivity::Eight,
+            waypoints: WaypointMode::All,
+        }
+    }
+}
+
 /// The node's defaults, for the fields a request leaves empty (its command-line options).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Defaults {
-    /// `--tool-size`, metres; `None`: one map cell.
-    pub tool_size_m: Option<f64>,
-    /// `--inflate`, metres.
-    pub inflate_m: Option<f64>,
-    /// `--planner`.
-    pub planner: String,
-    /// `--effort`.
-    pub effort: Effort,
-    /// `--connectivity`.
-    pub connectivity: Connectivity,
-    /// `--waypoints`.
-    pub waypoints: WaypointMode,
+    /// The planning options.
+    pub plan: PlanDefaults,
     /// The frame of the paths (`map`).
     pub frame_id: String,
     /// The map topic, naming the map in errors.
@@ -66,12 +88,7 @@ impl StartPose {
 impl Default for Defaults {
     fn default() -> Self {
         Defaults {
-            tool_size_m: None,
-            inflate_m: None,
-            planner: boustro::DEFAULT_PLANNER.to_string(),
-            effort: Effort::Normal,
-            connectivity: Connectivity::Eight,
-            waypoints: WaypointMode::All,
+            plan: PlanDefaults::default(),
             frame_id: "map".to_string(),
             map_topic: "/map".to_string(),
             start: None,
@@ -157,7 +174,7 @@ pub fn plan_request(
 ) -> Result<Planned, RequestError> {
     let place = d.map_topic.clone();
     let planner = if req.planner.is_empty() {
-        d.planner.clone()
+        d.plan.planner.clone()
     } else {
         req.planner.clone()
     };
@@ -169,14 +186,14 @@ pub fn plan_request(
         )));
     }
     let effort = if req.effort.is_empty() {
-        d.effort
+        d.plan.effort
     } else {
         req.effort
             .parse()
             .map_err(|e: String| RequestError::Bad(format!("effort: {e}")))?
     };
     let waypoints = match req.waypoints.as_str() {
-        "" => d.waypoints,
+        "" => d.plan.waypoints,
         "all" => WaypointMode::All,
         "turns" => WaypointMode::Turns,
         w => {
@@ -186,13 +203,13 @@ pub fn plan_request(
         }
     };
     let tool_size_m = if req.tool_size == 0.0 {
-        d.tool_size_m
+        d.plan.tool_size_m
     } else {
         Some(req.tool_size)
     };
     let reduction = Reduction {
         tool_size_m,
-        inflate_m: d.inflate_m,
+        inflate_m: d.plan.inflate_m,
         partial_cells: None,
     };
     let p = prepared(map.clone(), &reduction).map_err(|source| RequestError::Map {
@@ -240,7 +257,7 @@ pub fn plan_request(
         None
     };
     let opts = PlanOptions {
-        connectivity: d.connectivity,
+        connectivity: d.plan.connectivity,
         effort,
         end,
         ..PlanOptions::default()

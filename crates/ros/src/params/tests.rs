@@ -1,4 +1,5 @@
 use super::*;
+use boustro::Effort;
 use std::io::Write as _;
 
 fn args(a: &[&str]) -> Vec<String> {
@@ -265,12 +266,14 @@ fn every_parameter_sets_its_option() {
     assert_eq!(
         s,
         Settings {
-            tool_size_m: Some(0.3),
-            inflate_m: Some(0.05),
-            planner: "paper".into(),
-            effort: Effort::Fast,
-            connectivity: Connectivity::Four,
-            waypoints: WaypointMode::Turns,
+            plan: PlanDefaults {
+                tool_size_m: Some(0.3),
+                inflate_m: Some(0.05),
+                planner: "paper".into(),
+                effort: Effort::Fast,
+                connectivity: Connectivity::Four,
+                waypoints: WaypointMode::Turns,
+            },
             unknown: UnknownCells::Free,
             occupied_thresh: 0.7,
             free_thresh: 0.2,
@@ -287,13 +290,13 @@ fn every_parameter_sets_its_option() {
     // an integer for a double, 0 for "none", a string for connectivity
     let mut s = Settings::default();
     s.apply(&rule("tool_size", ParamValue::Integer(1))).unwrap();
-    assert_eq!(s.tool_size_m, Some(1.0));
+    assert_eq!(s.plan.tool_size_m, Some(1.0));
     s.apply(&rule("tool_size", ParamValue::Double(0.0)))
         .unwrap();
-    assert_eq!(s.tool_size_m, None);
+    assert_eq!(s.plan.tool_size_m, None);
     s.apply(&rule("connectivity", ParamValue::String("4".into())))
         .unwrap();
-    assert_eq!(s.connectivity, Connectivity::Four);
+    assert_eq!(s.plan.connectivity, Connectivity::Four);
 }
 
 #[test]
@@ -358,9 +361,9 @@ fn a_params_file_in_launch_ros_layout_sets_the_parameters() {
     let f = TempFile::new("launch", LAUNCH_ROS);
     let s = settings(&["--ros-args", "--params-file", f.arg()], "/r1/cover").unwrap();
     assert!(s.plan_on_map);
-    assert_eq!(s.tool_size_m, Some(0.3));
-    assert_eq!(s.planner, "paper");
-    assert_eq!(s.connectivity, Connectivity::Four);
+    assert_eq!(s.plan.tool_size_m, Some(0.3));
+    assert_eq!(s.plan.planner, "paper");
+    assert_eq!(s.plan.connectivity, Connectivity::Four);
     let (_, ros) = split(&["--ros-args", "--params-file", f.arg()]).unwrap();
     let p = &ros.parameters("/boustro_coverage").unwrap()[0];
     assert_eq!(
@@ -395,19 +398,28 @@ r2:
         "/boustro_coverage",
     )
     .unwrap();
-    assert_eq!((s.tool_size_m, s.effort), (Some(0.3), Effort::Normal));
+    assert_eq!(
+        (s.plan.tool_size_m, s.plan.effort),
+        (Some(0.3), Effort::Normal)
+    );
     let s = settings(
         &["--ros-args", "--params-file", f.arg()],
         "/r1/boustro_coverage",
     )
     .unwrap();
-    assert_eq!((s.tool_size_m, s.effort), (Some(0.4), Effort::Fast));
+    assert_eq!(
+        (s.plan.tool_size_m, s.plan.effort),
+        (Some(0.4), Effort::Fast)
+    );
     let s = settings(
         &["--ros-args", "--params-file", f.arg()],
         "/r2/boustro_coverage",
     )
     .unwrap();
-    assert_eq!((s.tool_size_m, s.effort), (Some(0.5), Effort::Fast));
+    assert_eq!(
+        (s.plan.tool_size_m, s.plan.effort),
+        (Some(0.5), Effort::Fast)
+    );
     let sections = params_file_sections(text, &f.path).unwrap();
     let nodes: Vec<&str> = sections.iter().map(|s| s.node.as_str()).collect();
     assert_eq!(
@@ -441,7 +453,7 @@ fn a_later_parameter_wins() {
         "/boustro_coverage",
     )
     .unwrap();
-    assert_eq!(s.tool_size_m, Some(0.3));
+    assert_eq!(s.plan.tool_size_m, Some(0.3));
     let s = settings(
         &[
             "--ros-args",
@@ -453,7 +465,7 @@ fn a_later_parameter_wins() {
         "/boustro_coverage",
     )
     .unwrap();
-    assert_eq!(s.tool_size_m, Some(0.5));
+    assert_eq!(s.plan.tool_size_m, Some(0.5));
 }
 
 #[test]
