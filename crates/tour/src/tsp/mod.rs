@@ -85,12 +85,18 @@ pub(crate) fn improve(
         return;
     }
     let cells = m.len();
-    let done = if seq.len() < order::BLOCKED_FROM || params.window <= order::FLAT_WINDOW {
-        search(m, order::Flat::new(seq, cells), closed, params, kicks)
-    } else {
+    let done = if blocked(seq.len(), params) {
         search(m, order::Blocked::new(seq, cells), closed, params, kicks)
+    } else {
+        search(m, order::Flat::new(seq, cells), closed, params, kicks)
     };
     seq.copy_from_slice(&done);
+}
+
+/// Whether an order of `len` cells is searched as a two-level list: from
+/// [`order::BLOCKED_FROM`] cells, with moves longer than [`order::FLAT_WINDOW`].
+fn blocked(len: usize, params: &Params) -> bool {
+    len >= order::BLOCKED_FROM && params.window > order::FLAT_WINDOW
 }
 
 /// A turn goal for [`improve_until`]: the walk through the order must have fewer than
@@ -138,7 +144,7 @@ pub(crate) fn improve_until(
         return improve(m, seq, closed, params, 0);
     }
     let cells = m.len();
-    let blocked = seq.len() >= order::BLOCKED_FROM && params.window > order::FLAT_WINDOW;
+    let blocked = blocked(seq.len(), params);
     let run = |m: &mut Metric<'_>, seq: &[u32], goal: &mut TurnGoal<'_>, cap: usize| {
         if blocked {
             search_until(
