@@ -235,7 +235,7 @@ impl Quick<'_> {
             _ => walks.push(shortest),
         }
         if let Some(mut ids) = plain {
-            let low = self.low_turn(DEFAULT_TURN);
+            let low = self.base.low_turn(DEFAULT_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &low, 0);
             walks.push(self.walk(&ids, search));
         }
@@ -295,7 +295,7 @@ impl Quick<'_> {
             few.push(sweep);
         }
         for mut ids in few {
-            let keep = self.low_turn(REF_TURN);
+            let keep = self.base.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
             walks.push(self.walk(&ids, search));
             self.goal_descent(
@@ -309,15 +309,6 @@ impl Quick<'_> {
         }
     }
 
-    /// The local search's parameters at turn cost `turn`, moves starting at turns too.
-    fn low_turn(&self, turn: u32) -> tsp::Params {
-        tsp::Params {
-            turn,
-            turn_links: true,
-            ..self.base
-        }
-    }
-
     /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than
     /// `below` turns as `mode` says.
     fn goal_descent(
@@ -328,7 +319,7 @@ impl Quick<'_> {
         mode: tsp::GoalMode,
         search: &mut Search,
     ) {
-        let params = self.low_turn(turn);
+        let params = self.base.low_turn(turn);
         let (board, s, opts) = (self.board, self.s, self.opts);
         let mut walk_turns = |m: &tsp::Metric<'_>, ids: &[u32]| {
             score(&walk_of(board, m, ids, s, opts, search, false)).1
@@ -378,8 +369,9 @@ const QUICK_FEW_KICKS_UPTO: usize = 200_000;
 /// Kicks a cell in [`quick`] above [`QUICK_KICKS_UPTO`] cells.
 const QUICK_FEW_KICKS: f64 = 0.1;
 
-/// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells.
-const QUICK_LARGE_KICKS: f64 = 0.015;
+/// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells (as many as a
+/// 2000x2000 plan affords within 18x `paper`'s time: docs/performance.md).
+const QUICK_LARGE_KICKS: f64 = 0.011;
 
 /// Longest stretch of the order a move of [`quick`] reverses or shifts up to
 /// [`QUICK_FEW_KICKS_UPTO`] cells: long moves close the long transitions of a greedy
@@ -511,10 +503,10 @@ pub(crate) fn thorough(
     // the length variant's order, for the continuation below
     let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
     for &(turn, turn_links, per_cell, descend_all) in &variants {
-        let params = tsp::Params {
-            turn,
-            turn_links,
-            ..base
+        let params = if turn_links {
+            base.low_turn(turn)
+        } else {
+            tsp::Params { turn, ..base }
         };
         // (objective, transposed, order)
         let mut pool: Vec<(i64, bool, Vec<u32>)> = Vec::new();
@@ -565,11 +557,7 @@ pub(crate) fn thorough(
         let first = walks.get(from).map(|w| score(w).1 < paper_turns);
         let mut last: Option<(u32, Vec<u32>, bool)> = first.map(|f| (from_turn, ids.clone(), f));
         for &(turn, per_cell) in steps {
-            let params = tsp::Params {
-                turn,
-                turn_links: true,
-                ..base
-            };
+            let params = base.low_turn(turn);
             let kicks = kicks_for(b.targets, per_cell);
             tsp::improve(m, &mut ids, closed, &params, kicks);
             let w = walk_of(b, m, &ids, home, opts, search, flip);
@@ -591,11 +579,7 @@ pub(crate) fn thorough(
                         break;
                     }
                     let mut probe = order.clone();
-                    let params = tsp::Params {
-                        turn: c,
-                        turn_links: true,
-                        ..base
-                    };
+                    let params = base.low_turn(c);
                     tsp::improve(m, &mut probe, closed, &params, kicks);
                     let w = walk_of(b, m, &probe, home, opts, search, flip);
                     if score(&w).1 < paper_turns {

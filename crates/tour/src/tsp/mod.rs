@@ -6,7 +6,9 @@
 //! classic local search applies:
 //! - **2-opt** reverses a stretch of the order, replacing two links by two others;
 //! - **Or-opt** moves a chain of one to three cells, either way round, between two
-//!   other consecutive cells.
+//!   other consecutive cells;
+//! - **Or-3opt** moves a longer stretch the same way: the one between a wasteful link
+//!   and a near neighbour of its end, whose new link closes the gap.
 //!
 //! The objective is `length + turn * turns`, where a turn is a change of heading at a
 //! cell between its incoming and outgoing link (a link longer than one step counts as a
@@ -46,6 +48,10 @@ pub(crate) struct Params {
     pub window: usize,
     /// Longest chain Or-opt moves.
     pub max_chain: usize,
+    /// Also try Or-3opt moves (a stretch of any length within `window` shifted whole):
+    /// worth it where a new link must be shorter than the one it replaces (a length
+    /// search); with a turn cost they widen every search for little.
+    pub segments: bool,
     /// Cells a fallback distance search may settle.
     pub search_limit: usize,
     /// Cost of one turn (a change of heading between consecutive links) in step-cost
@@ -61,6 +67,7 @@ impl Default for Params {
             radius: 3 * STRAIGHT,
             window: 50_000,
             max_chain: 3,
+            segments: true,
             search_limit: 400,
             turn: 0,
             turn_links: false,
@@ -97,6 +104,19 @@ pub(crate) fn improve(
 /// [`order::BLOCKED_FROM`] cells, with moves longer than [`order::FLAT_WINDOW`].
 fn blocked(len: usize, params: &Params) -> bool {
     len >= order::BLOCKED_FROM && params.window > order::FLAT_WINDOW
+}
+
+impl Params {
+    /// These parameters for a low-turn search at turn cost `turn`: moves start at turns
+    /// too, and no Or-3opt moves.
+    pub(crate) fn low_turn(self, turn: u32) -> Params {
+        Params {
+            turn,
+            turn_links: true,
+            segments: false,
+            ..self
+        }
+    }
 }
 
 /// A turn goal for [`improve_until`]: the walk through the order must have fewer than

@@ -1,5 +1,5 @@
-//! Finding an improving move for a wasteful link (2-opt and Or-opt through the
-//! neighbour lists) and the kicks of the iterated local search.
+//! Finding an improving move for a wasteful link (2-opt, Or-opt and Or-3opt through
+//! the neighbour lists) and the kicks of the iterated local search.
 
 use super::order::Positions;
 use super::{MAX_RUN, Metric, Move, Tour};
@@ -216,6 +216,57 @@ impl<O: Positions> Tour<O> {
                             let mv = Move::Chain { s, len, k, rev };
                             if let Some(d) = try_move(self, m, mv) {
                                 return Some((mv, d));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Or-3opt: the stretch from b up to a neighbour c of a (or from a neighbour c of b
+        // up to a), longer than Or-opt's chains, moved whole next to a neighbour of one of
+        // its ends, either way round; the new link (a, c) or (c, b) closes the gap
+        if self.params.segments {
+            let shortest = self.params.max_chain + 1;
+            for (after, list) in [(true, na), (false, nb)] {
+                for &(c, dc) in list {
+                    if dc >= e + self.params.turn * 2 {
+                        break;
+                    }
+                    let Some(j) = self.pos(c) else { continue };
+                    let (s, t) = if after {
+                        if j <= i + shortest || j > last + 1 {
+                            continue;
+                        }
+                        (i + 1, j - 1)
+                    } else {
+                        if j + shortest >= i {
+                            continue;
+                        }
+                        (j + 1, i)
+                    };
+                    let len = t + 1 - s;
+                    if len > w {
+                        continue;
+                    }
+                    for end in [s, t] {
+                        let near = m.adjacent(self.seq.get(end));
+                        for &(x, _) in near.items() {
+                            let Some(jx) = self.pos(x) else { continue };
+                            // x before the chain's end `end` or after it
+                            for (k, first) in [(jx, true), (jx.wrapping_sub(1), false)] {
+                                if k >= self.n()
+                                    || k > last
+                                    || (k + 1 >= s && k <= t)
+                                    || k.abs_diff(s) > w
+                                {
+                                    continue;
+                                }
+                                // `end` next to seq[k] when first, else next to seq[k + 1]
+                                let rev = (end == s) != first;
+                                let mv = Move::Chain { s, len, k, rev };
+                                if let Some(d) = try_move(self, m, mv) {
+                                    return Some((mv, d));
+                                }
                             }
                         }
                     }

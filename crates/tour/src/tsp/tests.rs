@@ -87,11 +87,7 @@ fn order_turns(m: &Metric<'_>, ids: &[u32]) -> usize {
 #[test]
 fn a_goal_that_asks_nothing_is_the_plain_descent() {
     let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
-    let params = Params {
-        turn: 15,
-        turn_links: true,
-        ..Params::default()
-    };
+    let params = Params::default().low_turn(15);
     let mut m = Metric::new(&b, &params);
     let start: Vec<u32> = (0..m.len() as u32).collect();
     let mut plain = start.clone();
@@ -119,11 +115,7 @@ fn a_goal_that_asks_nothing_is_the_plain_descent() {
 fn stop_once_below_stops_at_the_goal() {
     let (_, b) =
         board("..........\n..#.......\n..........\n....#.....\n..........\n.#........\n..........");
-    let params = Params {
-        turn: 15,
-        turn_links: true,
-        ..Params::default()
-    };
+    let params = Params::default().low_turn(15);
     let mut m = Metric::new(&b, &params);
     // a poor order: row-major with every third cell swapped further on (many jumps
     // and turns)
@@ -175,11 +167,7 @@ fn stop_once_below_stops_at_the_goal() {
 fn stay_below_keeps_the_goal_while_it_shortens() {
     let (_, b) =
         board("..........\n..#.......\n..........\n....#.....\n..........\n.#........\n..........");
-    let strict = Params {
-        turn: 60,
-        turn_links: true,
-        ..Params::default()
-    };
+    let strict = Params::default().low_turn(60);
     let low = Params { turn: 2, ..strict };
     let mut m = Metric::new(&b, &strict);
     let n = m.len() as u32;
@@ -307,4 +295,27 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
         }
     }
     let _ = Cell::new(0, 0);
+}
+
+/// Or-3opt shifts stretches longer than Or-opt's chains: on a corridor of 16 cells the
+/// order below is a local optimum of 2-opt and Or-opt (three wasteful links, each fixed
+/// only by moving a stretch of four or six cells whole), and the descent with Or-3opt
+/// moves ends on the straight walk.
+#[test]
+fn or_3opt_moves_a_long_stretch_where_or_opt_is_stuck() {
+    let (_, b) = board("................");
+    let with = Params::default();
+    let without = Params {
+        segments: false,
+        ..with
+    };
+    let mut m = Metric::new(&b, &with);
+    let order: Vec<u32> = [0, 1, 2, 15, 14, 13, 9, 10, 11, 12, 3, 4, 5, 6, 7, 8].into();
+    let straight = (order.len() as i64 - 1) * STRAIGHT as i64;
+    let mut stuck = order.clone();
+    improve(&mut m, &mut stuck, false, &without, 0);
+    assert!(objective(&mut m, &stuck, 0) > straight, "{stuck:?}");
+    let mut seq = order.clone();
+    improve(&mut m, &mut seq, false, &with, 0);
+    assert_eq!(seq, (0..16).collect::<Vec<u32>>());
 }
