@@ -10,7 +10,8 @@
 //! - otherwise greedy cover walks (`greedy`, one of them room by room where one-wide
 //!   doors split the map into rooms) and whole-segment row and column sweeps with
 //!   geodesic transitions (`sweep`);
-//! - improved by 2-opt and Or-opt with neighbour lists and exact distances, then by
+//! - improved by 2-opt, Or-opt and (for length) Or-3opt with neighbour lists and exact
+//!   distances, then by
 //!   iterated local search from a fixed seed (`tsp`), under `length + c * turns` for
 //!   several turn costs, giving walks from the shortest to the fewest turns.
 //!
@@ -64,8 +65,8 @@ use walks::{finish, hint_walk};
 pub enum Effort {
     /// Greedy cover walks only, no local search: time about linear in the cells.
     Fast,
-    /// The default: the shortest greedy walk improved for length by 2-opt and Or-opt
-    /// with kicks (fewer a cell on larger maps) and, up to 20 000 reachable cells, a
+    /// The default: the shortest greedy walk improved for length by 2-opt, Or-opt and
+    /// Or-3opt with kicks (fewer a cell on larger maps) and, up to 20 000 reachable cells, a
     /// low-turn variant;
     /// above 8 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
     #[default]
@@ -251,7 +252,7 @@ const TURN_SLACK: f64 = 0.05;
 ///   once per turn cost (about 0, 0.5 and 2 length units per turn), and continuations
 ///   fill in between (bisecting the turn cost where one crosses the reference's turns).
 /// - `normal` (the default): the greedy constructions, the shortest improved for length
-///   by 2-opt, Or-opt and kicks, then on maps up to 20 000 cells low-turn descents;
+///   by 2-opt, Or-opt, Or-3opt and kicks, then on maps up to 20 000 cells low-turn descents;
 ///   with a `reference`, these stop at the first walk with fewer turns than the
 ///   reference's, and where none has, the reference's own walk is descended keeping
 ///   its turns few; with a `turn_weight` (or no reference) also the shortest order
