@@ -84,7 +84,8 @@ pub(crate) fn fast(
 /// turn cost [`MID_TURN`] and then [`DEFAULT_TURN`], each stopped at the first order on
 /// its way whose walk has fewer turns than the reference's, and no more once one has
 /// (none if the shortest has them already, or more than [`HOPELESS_TURNS`] times as
-/// many); if none has, the reference's own order (when the reference is within
+/// many, and not the second if the first's walk has more than [`NEXT_HOPELESS`] times
+/// as many); if none has, the reference's own order (when the reference is within
 /// [`REF_REACH`] of the shortest) and a row sweep's, each descended at turn cost
 /// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns; without a reference or with a turn weight,
 /// also the shortest order descended at [`DEFAULT_TURN`] in full (so every weight above
@@ -245,7 +246,8 @@ impl Quick<'_> {
     /// to prefer when nearly as short: descents at [`MID_TURN`] and then
     /// [`DEFAULT_TURN`], each stopped at the first order whose walk beats them, and no
     /// more once one has (none if the shortest beats them already, or has more than
-    /// [`HOPELESS_TURNS`] times as many); then, if none has, the reference's own order
+    /// [`HOPELESS_TURNS`] times as many; no second if the first's walk has more than
+    /// [`NEXT_HOPELESS`] times as many); then, if none has, the reference's own order
     /// and a row sweep's, kept to few turns.
     fn goal_walks(
         &mut self,
@@ -269,10 +271,14 @@ impl Quick<'_> {
         for &turn in descents {
             self.goal_descent(&mut ids, turn, below, tsp::GoalMode::StopOnceBelow, search);
             let w = self.walk(&ids, search);
-            let done = score(&w).1 < below;
+            let left = score(&w).1;
             walks.push(w);
-            if done {
+            if left < below {
                 return;
+            }
+            if left as f64 > NEXT_HOPELESS * below as f64 {
+                // too far for the next descent to close
+                break;
             }
         }
         // still none: orders with few turns of their own, their waste removed at a turn
@@ -336,6 +342,11 @@ impl Quick<'_> {
 /// Turn cost (step-cost units) of [`quick`]'s first low-turn descent when there are
 /// turns to beat: often enough to beat them, and shorter than [`DEFAULT_TURN`]'s walk.
 const MID_TURN: u32 = 8;
+
+/// [`quick`] tries no further low-turn descent when the last one's walk has more than
+/// this many times the turns to beat (the descent at [`DEFAULT_TURN`] after the one at
+/// [`MID_TURN`] removes about a tenth of the turns).
+const NEXT_HOPELESS: f64 = 1.15;
 
 /// Turn cost (step-cost units) of [`quick`]'s descent from the reference's order: high
 /// enough that it keeps the reference's few turns while it removes its waste.

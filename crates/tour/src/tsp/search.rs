@@ -189,30 +189,21 @@ impl<O: Positions> Tour<O> {
                     // no insertion can make up for taking the chain out
                     continue;
                 }
+                // next to a unit-step neighbour c of the end it is put beside: c before
+                // that end (the chain after c) or after it (the chain before c)
                 let (ax, ay) = (m.adjacent(x), m.adjacent(y));
-                let mut cands = [0u32; 16];
-                let mut nc = 0;
-                for &(c, _) in ax.items().iter().chain(ay.items()) {
-                    cands[nc] = c;
-                    nc += 1;
-                }
-                let cands = &mut cands[..nc];
-                cands.sort_unstable();
-                let mut kept = 0;
-                for j in 0..cands.len() {
-                    if j == 0 || cands[j] != cands[kept - 1] {
-                        cands[kept] = cands[j];
-                        kept += 1;
-                    }
-                }
-                for &c in &cands[..kept] {
-                    let Some(j) = self.pos(c) else { continue };
-                    for k in [j, j.wrapping_sub(1)] {
-                        if k >= self.n() || (k + 1 >= s && k <= e) || k.abs_diff(s) > w || k > last
-                        {
-                            continue;
-                        }
-                        for rev in [false, true] {
+                let ends = [(ax.items(), true), (ay.items(), false)];
+                for &(near, at_x) in &ends[..if len == 1 { 1 } else { 2 }] {
+                    for &(c, _) in near {
+                        let Some(j) = self.pos(c) else { continue };
+                        for (k, rev) in [(j, !at_x), (j.wrapping_sub(1), at_x)] {
+                            if k >= self.n()
+                                || (k + 1 >= s && k <= e)
+                                || k.abs_diff(s) > w
+                                || k > last
+                            {
+                                continue;
+                            }
                             let mv = Move::Chain { s, len, k, rev };
                             if let Some(d) = try_move(self, m, mv) {
                                 return Some((mv, d));
