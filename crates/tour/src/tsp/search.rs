@@ -264,25 +264,35 @@ impl<O: Positions> Tour<O> {
                 }
             }
         }
-        // Or-opt: a chain near a or b moved into the link
+        // Or-opt: a chain with an end c next to a (or b) moved into the link, c beside a
+        // (or b): c first or last in the chain, either way round to put it there
         let close = |l: &[(u32, u32)]| {
             l.iter()
                 .take_while(|&&(_, d)| d <= DIAGONAL)
                 .map(|&(c, _)| c)
                 .collect::<Vec<u32>>()
         };
-        let (ca, cb) = (close(na), close(nb));
-        for c in ca
-            .iter()
-            .copied()
-            .chain(cb.iter().copied().filter(|c| !ca.contains(c)))
-        {
-            let Some(j) = self.pos(c) else { continue };
-            for len in 1..=self.params.max_chain {
-                for s in [j, (j + 1).saturating_sub(len)] {
-                    let e = s + len - 1;
-                    if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
-                        for rev in [false, true] {
+        for (near, at_a) in [(close(na), true), (close(nb), false)] {
+            for c in near {
+                let Some(j) = self.pos(c) else { continue };
+                for len in 1..=self.params.max_chain {
+                    // c the chain's first cell, then its last: beside a the first goes
+                    // forwards and the last reversed, beside b the other way
+                    let ends: &[(usize, bool)] = if len == 1 {
+                        &[(0, false)]
+                    } else {
+                        &[(0, !at_a), (1, at_a)]
+                    };
+                    for &(last_end, rev) in ends {
+                        let Some(s) = (if last_end == 1 {
+                            (j + 1).checked_sub(len)
+                        } else {
+                            Some(j)
+                        }) else {
+                            continue;
+                        };
+                        let e = s + len - 1;
+                        if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
                             let mv = Move::Chain { s, len, k: i, rev };
                             if let Some(d) = try_move(self, m, mv) {
                                 return Some((mv, d));
