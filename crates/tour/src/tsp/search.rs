@@ -278,19 +278,18 @@ impl<O: Positions> Tour<O> {
                 for len in 1..=self.params.max_chain {
                     // c the chain's first cell, then its last: beside a the first goes
                     // forwards and the last reversed, beside b the other way
-                    let ends: &[(usize, bool)] = if len == 1 {
-                        &[(0, false)]
+                    let ends: &[(bool, bool)] = if len == 1 {
+                        &[(false, false)]
                     } else {
-                        &[(0, !at_a), (1, at_a)]
+                        &[(false, !at_a), (true, at_a)]
                     };
-                    for &(last_end, rev) in ends {
-                        let Some(s) = (if last_end == 1 {
+                    for &(c_last, rev) in ends {
+                        let s = if c_last {
                             (j + 1).checked_sub(len)
                         } else {
                             Some(j)
-                        }) else {
-                            continue;
                         };
+                        let Some(s) = s else { continue };
                         let e = s + len - 1;
                         if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
                             let mv = Move::Chain { s, len, k: i, rev };
