@@ -73,7 +73,10 @@ pub(crate) fn fast(
 }
 
 /// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
-/// greedy constructions (each with a descent first up to [`QUICK_KICKS_UPTO`] cells),
+/// greedy constructions (a walk of them that steps straight into a new cell every time,
+/// with fewer turns than the reference's and no turn weight, is taken as it is: no search
+/// can give a walk chosen over it; else each with a descent first up to
+/// [`QUICK_KICKS_UPTO`] cells),
 /// the shortest of them improved for length alone (2-opt and
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
@@ -110,15 +113,48 @@ pub(crate) fn quick(
         },
         ..tsp::Params::default()
     };
+    let closed = opts.return_home || opts.end.is_some();
+    let small = board.targets <= QUICK_KICKS_UPTO;
+    let rooms = small.then(|| greedy::Rooms::new(board, s)).flatten();
+    let mut built: Vec<Vec<usize>> = KNOBS[..2]
+        .iter()
+        .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
+        .collect();
+    if rooms.is_some() {
+        built.extend(
+            KNOBS[3..]
+                .iter()
+                .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
+        );
+    }
+    let finished: Vec<Vec<Cell>> = built
+        .iter()
+        .map(|w| finish(board, w.clone(), s, opts, search, false))
+        .collect();
+    // a walk of one straight step into each new cell is as short as any; when it also
+    // has fewer turns than the reference's and turns weigh nothing, no other walk can be
+    // chosen over it, so neither the neighbour table nor any search is needed
+    let enough = |w: &Vec<Cell>| {
+        let (length, turns) = score(w);
+        !closed
+            && opts.turn_weight == 0.0
+            && length == board.targets.saturating_sub(1) as f64
+            && reference.is_some_and(|r| turns < r.turns)
+    };
+    if let Some(w) = finished.iter().find(|w| enough(w)) {
+        walks.push(w.clone());
+        return;
+    }
+    walks.extend(finished);
     let mut q = Quick {
         board,
         s,
         opts,
-        closed: opts.return_home || opts.end.is_some(),
+        closed,
         base,
         m: tsp::Metric::new(board, &base),
     };
-    let Some(mut ids) = q.constructions(hint, search, walks) else {
+    let Some(mut ids) = q.constructions(&built, small, hint, search, walks) else {
         return;
     };
     q.length_search(&mut ids);
@@ -143,35 +179,21 @@ impl Quick<'_> {
         walk_of(self.board, &self.m, ids, self.s, self.opts, search, false)
     }
 
-    /// The greedy constructions (and the hint's order) as candidates, each descended
-    /// first on small maps; returns the shortest order (ties to the earlier).
+    /// The orders of the greedy constructions `built` (their walks already candidates)
+    /// and of the hint, each descended first on `small` maps (the hint's walk a candidate
+    /// too); returns the shortest order (ties to the earlier).
     fn constructions(
         &mut self,
+        built: &[Vec<usize>],
+        small: bool,
         hint: Option<Vec<usize>>,
         search: &mut Search,
         walks: &mut Vec<Vec<Cell>>,
     ) -> Option<Vec<u32>> {
-        let (board, s, opts) = (self.board, self.s, self.opts);
-        let small = board.targets <= QUICK_KICKS_UPTO;
-        let rooms = small.then(|| greedy::Rooms::new(board, s)).flatten();
-        let mut built: Vec<Vec<usize>> = KNOBS[..2]
-            .iter()
-            .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
-            .collect();
-        if rooms.is_some() {
-            built.extend(
-                KNOBS[3..]
-                    .iter()
-                    .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search)),
-            );
-        }
         // on small maps every construction gets a descent first, and the shortest after
         // it goes on (which construction descends best is not the shortest one before)
         let mut pool: Vec<(i64, Vec<u32>)> =
             built.iter().map(|w| self.descended(w, small)).collect();
-        for w in built {
-            walks.push(finish(board, w, s, opts, search, false));
-        }
         // the hint's order, improved like the constructions (it is no walk: it jumps)
         if let Some(h) = hint {
             let (objective, ids) = self.descended(&h, small);

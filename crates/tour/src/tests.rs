@@ -177,3 +177,37 @@ fn a_fixed_end_is_where_every_walk_ends() {
         })
     );
 }
+
+/// On an open rectangle a greedy walk steps straight into a new cell every time, as short
+/// as any walk: when it has fewer turns than the reference's it is the default effort's
+/// only candidate (no walk could be chosen over it), and against a reference with no
+/// more turns than it the search for a walk with fewer still runs.
+#[test]
+fn a_walk_of_straight_steps_is_taken_as_it_is_when_it_beats_the_reference() {
+    let grid = Grid::from_ascii(&["............"; 9].join("\n")).unwrap();
+    let start = Cell::new(8, 0);
+    let reach = reachable(&grid, start);
+    for connectivity in [Connectivity::Four, Connectivity::Eight] {
+        let opts = TourOptions {
+            connectivity,
+            ..Default::default()
+        };
+        let plan = |turns: usize| {
+            let reference = Reference {
+                length: 1e9,
+                turns,
+                walk: &[],
+            };
+            candidates(&grid, &Coverage::all(&reach), start, &opts, Some(reference))
+        };
+        let one = plan(1000);
+        assert_eq!(one.len(), 1, "{connectivity:?}");
+        let (length, turns) = score(&one[0]);
+        assert_eq!(length, (grid.free_count() - 1) as f64);
+        assert!(turns < 1000 && legal(&grid, &one[0], connectivity));
+        assert_eq!(one[0][0], start);
+        let searched = plan(turns);
+        assert!(searched.len() > 1, "{connectivity:?}");
+        assert!(searched.contains(&one[0]));
+    }
+}
