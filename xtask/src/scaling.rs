@@ -425,7 +425,7 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                  `paper`'s) up to 20 000 reachable cells, with a tenth of a kick a \
                  cell up to 200 000, and up to 8 000 000 with a descent by short moves first \
                  and then moves of any length (the order kept as a two-level list) with \
-                 0.015 kicks a cell; greedy walks only beyond (then it is `--effort \
+                 0.013 kicks a cell; greedy walks only beyond (then it is `--effort \
                  fast`).\n"
             );
         }

@@ -404,7 +404,7 @@ const QUICK_FEW_KICKS: f64 = 0.1;
 
 /// Kicks a cell in [`quick`] above [`QUICK_FEW_KICKS_UPTO`] cells (as many as a
 /// 2000x2000 plan affords within 18x `paper`'s time: docs/performance.md).
-const QUICK_LARGE_KICKS: f64 = 0.015;
+const QUICK_LARGE_KICKS: f64 = 0.013;
 
 /// Longest stretch of the order a move of [`quick`] reverses or shifts up to
 /// [`QUICK_FEW_KICKS_UPTO`] cells: long moves close the long transitions of a greedy
