@@ -66,14 +66,13 @@ impl<O: Positions> Tour<O> {
         if len < 2 {
             return None;
         }
-        let w = self.params.window;
         let mut best: Option<(i64, Move)> = None;
         for end in [self.seq.get(s), self.seq.get(e)] {
             let near = m.adjacent(end);
             for &(c, _) in near.items() {
                 let Some(j) = self.pos(c) else { continue };
                 for k in [j, j.wrapping_sub(1)] {
-                    if k >= self.n() || k > last || (k + 1 >= s && k <= e) || k.abs_diff(s) > w {
+                    if !self.insertable(s, e, k) {
                         continue;
                     }
                     for rev in [false, true] {
@@ -106,6 +105,15 @@ impl<O: Positions> Tour<O> {
             floor -= m.d(at(j), at(j + 1)) as i64;
         }
         floor
+    }
+
+    /// Whether the chain at positions `s..=e` may be put after position `k`: outside the
+    /// chain and its gap, before the fixed end, within the window.
+    fn insertable(&self, s: usize, e: usize, k: usize) -> bool {
+        k < self.n()
+            && k <= self.last
+            && !(k + 1 >= s && k <= e)
+            && k.abs_diff(s) <= self.params.window
     }
 
     /// An improving move that removes the wasteful link after position `i`.
@@ -196,12 +204,8 @@ impl<O: Positions> Tour<O> {
                 for &(near, at_x) in &ends[..if len == 1 { 1 } else { 2 }] {
                     for &(c, _) in near {
                         let Some(j) = self.pos(c) else { continue };
-                        for (k, rev) in [(j, !at_x), (j.wrapping_sub(1), at_x)] {
-                            if k >= self.n()
-                                || (k + 1 >= s && k <= e)
-                                || k.abs_diff(s) > w
-                                || k > last
-                            {
+                        for (k, rev) in beside(j, at_x) {
+                            if !self.insertable(s, e, k) {
                                 continue;
                             }
                             let mv = Move::Chain { s, len, k, rev };
@@ -243,17 +247,10 @@ impl<O: Positions> Tour<O> {
                         let near = m.adjacent(self.seq.get(end));
                         for &(x, _) in near.items() {
                             let Some(jx) = self.pos(x) else { continue };
-                            // x before the chain's end `end` or after it
-                            for (k, first) in [(jx, true), (jx.wrapping_sub(1), false)] {
-                                if k >= self.n()
-                                    || k > last
-                                    || (k + 1 >= s && k <= t)
-                                    || k.abs_diff(s) > w
-                                {
+                            for (k, rev) in beside(jx, end == s) {
+                                if !self.insertable(s, t, k) {
                                     continue;
                                 }
-                                // `end` next to seq[k] when first, else next to seq[k + 1]
-                                let rev = (end == s) != first;
                                 let mv = Move::Chain { s, len, k, rev };
                                 if let Some(d) = try_move(self, m, mv) {
                                     return Some((mv, d));
@@ -303,4 +300,11 @@ impl<O: Positions> Tour<O> {
         }
         None
     }
+}
+
+/// The two ways to put a chain beside the cell at position `j`, as `(k, rev)` of a
+/// [`Move::Chain`]: after it (`k = j`) or before it (`k = j - 1`), turned so that the
+/// chain's first cell (`first`) or its last is the one next to it.
+fn beside(j: usize, first: bool) -> [(usize, bool); 2] {
+    [(j, !first), (j.wrapping_sub(1), first)]
 }
