@@ -77,6 +77,23 @@ fn box_distances(board: &Board, p: usize, offset: &[isize; BOX_CELLS], row: &mut
     }
 }
 
+/// Whether every cell of the box around `p` is reachable: its [`box_distances`] are then
+/// those of an open box, the same for every such `p` (a legal step between two cells of
+/// the box depends only on cells of the box, as a diagonal's two orthogonal cells lie
+/// between its ends).
+fn open_box(board: &Board, p: usize) -> bool {
+    let (w, b) = (board.w, BOX as usize);
+    let (r, c) = (p / w, p % w);
+    if r < b || c < b || c + b >= w || (r + b + 1) * w > board.free.len() {
+        return false;
+    }
+    (r - b..=r + b).all(|rr| {
+        board.free[rr * w + c - b..=rr * w + c + b]
+            .iter()
+            .all(|&f| f)
+    })
+}
+
 /// Cells of the distance box.
 const BOX_CELLS: usize = (SIDE * SIDE) as usize;
 
@@ -177,9 +194,18 @@ impl<'b> Metric<'b> {
         let mut start = Vec::with_capacity(pos.len() + 1);
         let mut list = Vec::with_capacity(pos.len() * 24);
         let offset = box_offsets(board.w);
+        // the row and list of the first box with every cell reachable: every such box
+        // has the same (open indoor maps are mostly such boxes)
+        let mut open: Option<(Vec<u8>, Vec<u8>)> = None;
         for (&p, row) in pos.iter().zip(table.chunks_exact_mut(cells)) {
-            box_distances(board, p as usize, &offset, row);
             start.push(list.len() as u32);
+            let is_open = open_box(board, p as usize);
+            if let Some((open_row, open_list)) = open.as_ref().filter(|_| is_open) {
+                row.copy_from_slice(open_row);
+                list.extend_from_slice(open_list);
+                continue;
+            }
+            box_distances(board, p as usize, &offset, row);
             // nearest first, ties by box index: sorted as (distance, index) keys
             let mut keys = [0u16; BOX_CELLS];
             let mut nk = 0;
@@ -190,7 +216,11 @@ impl<'b> Metric<'b> {
                 }
             }
             keys[..nk].sort_unstable();
+            let from = list.len();
             list.extend(keys[..nk].iter().map(|&k| k as u8));
+            if is_open {
+                open = Some((row.to_vec(), list[from..].to_vec()));
+            }
         }
         start.push(list.len() as u32);
         Metric {
@@ -359,5 +389,60 @@ pub(crate) struct Near {
 impl Near {
     pub fn items(&self) -> &[(u32, u32)] {
         &self.buf[..self.len]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use boustro_grid::components::reachable;
+    use boustro_grid::{Cell, Connectivity, Grid};
+
+    /// The table and lists with the open-box shortcut are those of [`box_distances`] run
+    /// on every cell, on a map with open boxes, boxes cut by walls and boxes at its edge.
+    #[test]
+    fn open_boxes_get_the_rows_and_lists_of_a_full_search() {
+        // 18 x 22, a lone obstacle and a wall
+        let text: String = (0..18)
+            .map(|r| {
+                (0..22)
+                    .map(|c| match (r, c) {
+                        (3, 6) | (8, 3..=6) => '#',
+                        _ => '.',
+                    })
+                    .chain(['\n'])
+                    .collect::<String>()
+            })
+            .collect();
+        let grid = Grid::from_ascii(text.trim_end()).unwrap();
+        let reach = reachable(&grid, Cell::new(0, 0));
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let board = Board::new(&grid, &reach, conn);
+            let params = Params::default();
+            let m = Metric::new(&board, &params);
+            let offset = box_offsets(board.w);
+            let mut opened = 0;
+            for (i, &p) in m.pos.iter().enumerate() {
+                let mut row = [u8::MAX; BOX_CELLS];
+                box_distances(&board, p as usize, &offset, &mut row);
+                assert_eq!(
+                    &m.table[i * BOX_CELLS..][..BOX_CELLS],
+                    &row[..],
+                    "row of {p}"
+                );
+                // the list: nearest first, ties by box index
+                let mut want: Vec<(u8, usize)> = (0..BOX_CELLS)
+                    .filter(|&b| row[b] > 0 && row[b] as u32 <= params.radius.min(TABLE_RADIUS))
+                    .map(|b| (row[b], b))
+                    .collect();
+                want.sort();
+                let got = &m.list[m.start[i] as usize..m.start[i + 1] as usize];
+                let want: Vec<u8> = want.iter().map(|&(_, b)| b as u8).collect();
+                assert_eq!(got, &want[..], "list of {p}");
+                opened += usize::from(open_box(&board, p as usize));
+            }
+            // the shortcut was taken, and not everywhere
+            assert!(opened > 10 && opened < m.len(), "{opened} open boxes");
+        }
     }
 }
