@@ -35,7 +35,9 @@ enum Command {
     /// H1-H3, the shared maps and a generated family; write docs/planners.md.
     Compare,
     /// Measure planning time and peak memory from 50x50 to 2000x2000 random maps and the
-    /// shared maze512-32-9, for the paper and best planners; write docs/performance.md.
+    /// shared maze512-32-9, for the paper and best planners, and both 4-connected on the
+    /// shared indoor maps; set best against paper with issue #13's targets; write
+    /// docs/performance.md.
     /// Takes minutes; timings depend on the machine, so CI does not run it.
     Scaling {
         /// Runs per map and planner (the median is reported).

@@ -5,7 +5,11 @@
 //! obstacles ([`boustro::generate::random`], seed 1), and the 512 x 512 Moving AI map
 //! `maze512-32-9` from the shared maps (left out, with a note, when absent). Each map is
 //! planned from the free cell of its largest component nearest the lower-left corner
-//! ([`boustro::generate::start_in_largest_component`]).
+//! ([`boustro::generate::start_in_largest_component`]). The shared indoor maps ([`INDOOR`])
+//! are planned 4-connected at their own resolution and with a tool of two cells, from the
+//! robot-map start rule ([`boustro::robot::start_in_largest_area`]), by `paper` and `best`
+//! only. A last table sets `best` against `paper` on every map, with the targets of
+//! issue #13 ([`target`]).
 //!
 //! Every run is a child process (this binary again, with the hidden `scaling-run`
 //! command) on one thread (`RAYON_NUM_THREADS=1`), so that its peak memory (`VmHWM` of
@@ -32,6 +36,18 @@ pub const SHARED: &str = "movingai/maze512-32-9.map";
 /// The planners measured: a planner name, with `:EFFORT` for another budget than the
 /// default.
 pub const PLANNERS: [&str; 4] = ["paper", "best", "best:fast", "best:thorough"];
+
+/// The shared indoor maps (path under the shared maps folder, name), planned 4-connected
+/// by [`INDOOR_PLANNERS`] with a tool of each of [`INDOOR_TOOLS`] cells.
+pub const INDOOR: [(&str, &str); 3] = [
+    ("ros/turtlebot3/map.yaml", "turtlebot3"),
+    ("ros/depot/depot.yaml", "depot"),
+    ("coverage/grid.yaml", "coverage grid"),
+];
+/// Tool widths, in map cells, the indoor maps are planned with (1: the map's own cells).
+pub const INDOOR_TOOLS: [u32; 2] = [1, 2];
+/// The planners measured on the indoor maps.
+pub const INDOOR_PLANNERS: [&str; 2] = ["paper", "best"];
 
 /// A planner spec of [`PLANNERS`] as planner name and options.
 pub fn planner_options(spec: &str) -> Result<(&str, PlanOptions)> {
@@ -76,14 +92,23 @@ pub enum Case {
     Random(u32),
     /// A map file.
     File(PathBuf),
+    /// A robot map (ROS map_server or image), reduced to a tool of `tool_cells` map
+    /// cells and planned 4-connected.
+    Indoor {
+        /// The map's YAML file.
+        path: PathBuf,
+        /// The tool's width in map cells.
+        tool_cells: u32,
+    },
 }
 
 impl Case {
-    /// The argument form: `random:SIDE` or `file:PATH`.
+    /// The argument form: `random:SIDE`, `file:PATH` or `indoor:TOOL_CELLS:PATH`.
     pub fn to_arg(&self) -> String {
         match self {
             Case::Random(side) => format!("random:{side}"),
             Case::File(p) => format!("file:{}", p.display()),
+            Case::Indoor { path, tool_cells } => format!("indoor:{tool_cells}:{}", path.display()),
         }
     }
 
@@ -93,8 +118,14 @@ impl Case {
             Ok(Case::Random(side.parse().context("random:SIDE")?))
         } else if let Some(path) = text.strip_prefix("file:") {
             Ok(Case::File(PathBuf::from(path)))
+        } else if let Some((k, path)) = text.strip_prefix("indoor:").and_then(|t| t.split_once(':'))
+        {
+            Ok(Case::Indoor {
+                path: PathBuf::from(path),
+                tool_cells: k.parse().context("indoor:TOOL_CELLS:PATH")?,
+            })
         } else {
-            bail!("expected random:SIDE or file:PATH, found {text:?}")
+            bail!("expected random:SIDE, file:PATH or indoor:TOOL_CELLS:PATH, found {text:?}")
         }
     }
 
@@ -106,6 +137,16 @@ impl Case {
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default(),
+            Case::Indoor { path, tool_cells } => {
+                let name = INDOOR
+                    .iter()
+                    .find(|(rel, _)| path.ends_with(rel))
+                    .map_or_else(|| path.display().to_string(), |(_, n)| n.to_string());
+                match tool_cells {
+                    1 => format!("{name}, own cells"),
+                    k => format!("{name}, tool {k} cells"),
+                }
+            }
         }
     }
 
@@ -115,6 +156,33 @@ impl Case {
             Case::Random(side) => Ok(boustro::generate::random(*side, *side, 0.2, 1)),
             Case::File(p) => read_map(p, ReadOptions::default())
                 .with_context(|| format!("cannot read {}", p.display())),
+            Case::Indoor { path, tool_cells } => {
+                let opts = boustro::robot::PrepareOptions {
+                    tool_cells: (*tool_cells > 1).then_some(*tool_cells),
+                    ..Default::default()
+                };
+                let prepared = boustro::robot::prepare(path, &opts)
+                    .with_context(|| format!("cannot read {}", path.display()))?;
+                Ok(prepared.grid().clone())
+            }
+        }
+    }
+
+    /// The start: the robot-map rule on indoor maps, else the lower-left free cell of
+    /// the largest component.
+    pub fn start(&self, grid: &Grid) -> Result<boustro::Cell> {
+        match self {
+            Case::Indoor { .. } => boustro::robot::start_in_largest_area(grid),
+            _ => boustro::generate::start_in_largest_component(grid),
+        }
+        .context("the map has no free cell")
+    }
+
+    /// Legal steps: 4-connected on indoor maps, else 8-connected.
+    pub fn connectivity(&self) -> boustro::Connectivity {
+        match self {
+            Case::Indoor { .. } => boustro::Connectivity::Four,
+            _ => boustro::Connectivity::Eight,
         }
     }
 }
@@ -190,9 +258,9 @@ impl Measure {
 /// The child's side: plan `case` with `planner` once and print the measure as one line.
 pub fn run_one(case: &Case, planner: &str) -> Result<String> {
     let grid = case.grid()?;
-    let start =
-        boustro::generate::start_in_largest_component(&grid).context("the map has no free cell")?;
-    let (name, opts) = planner_options(planner)?;
+    let start = case.start(&grid)?;
+    let (name, mut opts) = planner_options(planner)?;
+    opts.connectivity = case.connectivity();
     let t = Instant::now();
     let plan = boustro::plan(&grid, start, name, &opts)?;
     let time = t.elapsed();
@@ -283,12 +351,22 @@ fn child(exe: &Path, case: &Case, planner: &str, cap: Duration) -> Result<Option
     }
 }
 
-/// The maps measured, smallest random map first, then the shared map if present.
+/// The maps measured, smallest random map first, then the shared maps if present.
 pub fn cases(settings: &Settings) -> (Vec<Case>, Option<String>) {
     let mut cases: Vec<Case> = SIDES.iter().map(|&s| Case::Random(s)).collect();
     let note = match &settings.shared_maps {
         Some(dir) if dir.join(SHARED).is_file() => {
             cases.push(Case::File(dir.join(SHARED)));
+            for (rel, _) in INDOOR {
+                if dir.join(rel).is_file() {
+                    for tool_cells in INDOOR_TOOLS {
+                        cases.push(Case::Indoor {
+                            path: dir.join(rel),
+                            tool_cells,
+                        });
+                    }
+                }
+            }
             None
         }
         Some(dir) => Some(format!(
@@ -309,6 +387,9 @@ pub fn measure(exe: &Path, settings: &Settings) -> Result<(Vec<Row>, Option<Stri
     for planner in PLANNERS {
         let mut over_cap = false;
         for case in &cases {
+            if matches!(case, Case::Indoor { .. }) && !INDOOR_PLANNERS.contains(&planner) {
+                continue;
+            }
             // the shared map is measured whatever happened on the random series
             let random = matches!(case, Case::Random(_));
             if over_cap && random {
@@ -396,7 +477,8 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
         d,
         "Maps: square random maps with 20 % obstacles (`boustro::generate::random`, seed 1) \
          and the 512 x 512 Moving AI map `maze512-32-9`, each planned from the free cell of \
-         its largest component nearest the lower-left corner, 8-connected, default options. \
+         its largest component nearest the lower-left corner, 8-connected, default options \
+         (the indoor maps of the last table: 4-connected). \
          Each run is its own process on one thread. **Time** is the wall time of \
          `boustro::plan` (decomposition, order, transitions; not making or reading the map, \
          nor metrics), the **median of {} runs** (fewer where the column says so: a first \
@@ -435,7 +517,8 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
         );
         let _ = writeln!(d, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
         let mut previous: Option<(Duration, usize)> = None;
-        for row in rows.iter().filter(|r| r.planner == planner) {
+        let in_table = |r: &&Row| r.planner == planner && !matches!(r.case, Case::Indoor { .. });
+        for row in rows.iter().filter(in_table) {
             let random = matches!(row.case, Case::Random(_));
             match &row.outcome {
                 Outcome::Done(runs) if !runs.is_empty() => {
@@ -499,7 +582,102 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
         }
         let _ = writeln!(d);
     }
+    against_paper(&mut d, rows);
     d
+}
+
+/// Issue #13's targets for `best` (default effort) against `paper` on a map: at most
+/// this many times `paper`'s planning time in the same run, and at most this length /
+/// LB. `None`: no target.
+pub fn target(case: &Case) -> Option<(f64, f64)> {
+    match case {
+        Case::Random(50) => Some((40.0, 1.07)),
+        Case::Random(250) => Some((40.0, 1.09)),
+        Case::Random(500) => Some((40.0, 1.10)),
+        Case::Random(2000) => Some((18.0, 1.12)),
+        Case::Indoor { .. } => Some((25.0, 1.03)),
+        _ => None,
+    }
+}
+
+/// A measured row's median time and length / LB.
+fn summary(rows: &[Row], case: &Case, planner: &str) -> Option<(Duration, f64, usize)> {
+    let row = rows
+        .iter()
+        .find(|r| &r.case == case && r.planner == planner)?;
+    let Outcome::Done(runs) = &row.outcome else {
+        return None;
+    };
+    let m = runs.first()?;
+    let time = median(runs.iter().map(|m| m.time).collect());
+    let ratio = m.length_milli as f64 / 1000.0 / (m.reachable.max(2) - 1) as f64;
+    Some((time, ratio, m.reachable))
+}
+
+/// The section that sets `best` against `paper` on every map, with [`target`].
+fn against_paper(d: &mut String, rows: &[Row]) {
+    let _ = writeln!(
+        d,
+        "## `best` against `paper`\n\n\
+         Both planners from the runs above, on every map both finished: **time ratio** is \
+         `best`'s median time over `paper`'s. The targets are issue #13's for the default \
+         effort (the time ratio is how they are checked on a shared machine): random maps \
+         at most 40x `paper`'s time up to 500 x 500 and 18x at 2000 x 2000, and at most \
+         1.07, 1.09, 1.10 and 1.12 x LB at 50, 250, 500 and 2000 cells a side; the shared \
+         indoor maps (`{}`), planned 4-connected (`--connectivity 4`) at their own cells \
+         and with a tool of two cells (`--tool-cells 2`) from the robot-map start, at most \
+         25x `paper`'s time and 1.03 x LB (the issue allows 2 % above the Held-Karp bound \
+         where that is higher; not computed here).\n",
+        INDOOR.map(|(rel, _)| rel).join("`, `")
+    );
+    let _ = writeln!(
+        d,
+        "| map | steps | covered cells | `paper` length / LB | `paper` time | `best` length / LB | `best` time | time ratio | target | |"
+    );
+    let _ = writeln!(d, "|---|---|---:|---:|---:|---:|---:|---:|---|---|");
+    let mut seen: Vec<&Case> = Vec::new();
+    for row in rows {
+        if seen.contains(&&row.case) {
+            continue;
+        }
+        seen.push(&row.case);
+        let (Some(paper), Some(best)) = (
+            summary(rows, &row.case, "paper"),
+            summary(rows, &row.case, "best"),
+        ) else {
+            continue;
+        };
+        let ratio = best.0.as_secs_f64() / paper.0.as_secs_f64().max(1e-9);
+        let (goal, verdict) = match target(&row.case) {
+            Some((times, length)) => {
+                let slow = ratio > times;
+                let long = best.1 > length;
+                let verdict = match (slow, long) {
+                    (false, false) => "met",
+                    (true, false) => "missed: time",
+                    (false, true) => "missed: length",
+                    (true, true) => "missed: time and length",
+                };
+                (format!("<= {times:.0}x, <= {length:.2}"), verdict)
+            }
+            None => (String::new(), ""),
+        };
+        let steps = match row.case.connectivity() {
+            boustro::Connectivity::Four => "4",
+            boustro::Connectivity::Eight => "8",
+        };
+        let _ = writeln!(
+            d,
+            "| {} | {steps} | {} | {:.3} | {} | {:.3} | {} | {ratio:.1}x | {goal} | {verdict} |",
+            row.case.name(),
+            best.2,
+            paper.1,
+            xtask::fmt_time(paper.0),
+            best.1,
+            xtask::fmt_time(best.0),
+        );
+    }
+    let _ = writeln!(d);
 }
 
 /// The optimised xtask binary to run the measured children: this one if it is a release
@@ -562,10 +740,21 @@ mod tests {
 
     #[test]
     fn case_and_measure_round_trip() {
-        for case in [Case::Random(250), Case::File(PathBuf::from("/x/maze.map"))] {
+        let indoor = Case::Indoor {
+            path: PathBuf::from("/x/ros/depot/depot.yaml"),
+            tool_cells: 2,
+        };
+        for case in [
+            Case::Random(250),
+            Case::File(PathBuf::from("/x/maze.map")),
+            indoor.clone(),
+        ] {
             assert_eq!(Case::parse(&case.to_arg()).unwrap(), case);
         }
         assert_eq!(Case::File(PathBuf::from("/x/maze.map")).name(), "maze");
+        assert_eq!(indoor.name(), "depot, tool 2 cells");
+        assert_eq!(indoor.connectivity(), boustro::Connectivity::Four);
+        assert!(Case::parse("indoor:x:/a.yaml").is_err());
         let m = Measure {
             rows: 3,
             cols: 4,
@@ -642,5 +831,72 @@ mod tests {
             "{doc}"
         );
         assert!(doc.contains("a test machine") && doc.contains("no shared maps"));
+    }
+
+    #[test]
+    fn best_against_paper_with_the_targets() {
+        let ms = Duration::from_millis;
+        let m = |cells: usize, t: u64, length: u64| Measure {
+            rows: 50,
+            cols: 50,
+            free: cells,
+            reachable: cells,
+            segments: 1,
+            time: ms(t),
+            peak: 1 << 20,
+            length_milli: length * 1000,
+        };
+        let indoor = Case::Indoor {
+            path: PathBuf::from("/x/ros/turtlebot3/map.yaml"),
+            tool_cells: 1,
+        };
+        let done = |case: &Case, planner, runs| Row {
+            case: case.clone(),
+            planner,
+            outcome: Outcome::Done(runs),
+        };
+        let rows = vec![
+            // paper 2 ms, best 60 ms (30x: within 40x), length 1.05 x LB (1.07: met)
+            done(&Case::Random(50), "paper", vec![m(1001, 2, 1500)]),
+            done(
+                &Case::Random(50),
+                "best",
+                vec![m(1001, 60, 1050), m(1001, 70, 1050)],
+            ),
+            // 4-connected: 100 ms against 2 ms (50x, over 25x) at 1.04 x LB (over 1.03)
+            done(&indoor, "paper", vec![m(1001, 2, 1100)]),
+            done(&indoor, "best", vec![m(1001, 100, 1040)]),
+            // no target and no paper run: no row
+            done(&Case::Random(1000), "best", vec![m(1001, 5, 1040)]),
+        ];
+        let settings = Settings {
+            runs: 1,
+            cap: Duration::from_secs(60),
+            slow: Duration::from_secs(10),
+            shared_maps: None,
+        };
+        let doc = document(&rows, None, &settings, "a test machine");
+        let section = doc
+            .split("## `best` against `paper`")
+            .nth(1)
+            .expect("the section");
+        assert!(
+            section.contains("| random 50x50, 20 % | 8 | 1001 | 1.500 | 2.00 ms | 1.050 | 60.00 ms | 30.0x | <= 40x, <= 1.07 | met |"),
+            "{section}"
+        );
+        assert!(
+            section.contains("| turtlebot3, own cells | 4 | 1001 | 1.100 | 2.00 ms | 1.040 | 100.00 ms | 50.0x | <= 25x, <= 1.03 | missed: time and length |"),
+            "{section}"
+        );
+        assert!(!section.contains("1000x1000"), "{section}");
+        // the indoor maps are only in this table
+        let best_table = doc.split("## `best`\n").nth(1).expect("best's table");
+        assert!(
+            !best_table
+                .split("## ")
+                .next()
+                .unwrap_or("")
+                .contains("turtlebot3")
+        );
     }
 }
