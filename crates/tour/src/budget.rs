@@ -2,7 +2,7 @@
 //! search improves them, by effort and the size of the map (counted in work, never in
 //! time).
 
-use crate::board::{Board, Search};
+use crate::board::{Board, STRAIGHT, Search};
 use crate::walks::{expand, finish, first_visits, hint_walk, order_of, transposed, walk_of};
 use crate::{Coverage, Effort, Reference, TourOptions, greedy, score, sweep, tsp};
 use boustro_grid::{Cell, Grid};
@@ -80,7 +80,8 @@ pub(crate) fn fast(
 /// the shortest of them improved for length alone (2-opt and
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
-/// [`QUICK_FEW_KICKS`] a cell, and above it a descent with short moves first and
+/// [`QUICK_FEW_KICKS`] a cell, both scaled by the waste the descent left
+/// ([`by_waste`]), and above it a descent with short moves first and
 /// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, low-turn
 /// descents from that order that give [`crate::choose`] a walk with fewer turns to
 /// prefer when it is nearly as short: with a `reference` to beat,
@@ -213,14 +214,30 @@ impl Quick<'_> {
         (tsp::objective(&mut self.m, &ids, 0), ids)
     }
 
-    /// The length search by the size of the map: kicks a cell by size, and above
-    /// [`QUICK_FEW_KICKS_UPTO`] cells a descent with short moves first.
+    /// The length search by the size of the map: kicks a cell by size, up to
+    /// [`QUICK_FEW_KICKS_UPTO`] cells scaled by the waste the descent left
+    /// ([`by_waste`]), and above a descent with short moves first.
     fn length_search(&mut self, ids: &mut [u32]) {
         let n = self.board.targets;
+        let descended = |q: &mut Self, ids: &mut [u32], kicks: usize| {
+            // the waste left once descended (small maps' orders are already)
+            if n > QUICK_KICKS_UPTO {
+                let params = tsp::Params {
+                    window: QUICK_WINDOW,
+                    ..q.base
+                };
+                tsp::improve(&mut q.m, ids, q.closed, &params, 0);
+            }
+            by_waste(kicks, tsp::objective(&mut q.m, ids, 0), ids.len())
+        };
         let (kicks, window) = if n <= QUICK_KICKS_UPTO {
-            (kicks_for(n, QUICK_KICKS), QUICK_WINDOW)
+            (
+                descended(self, ids, kicks_for(n, QUICK_KICKS)),
+                QUICK_WINDOW,
+            )
         } else if n <= QUICK_FEW_KICKS_UPTO {
-            ((n as f64 * QUICK_FEW_KICKS) as usize, QUICK_WINDOW)
+            let kicks = (n as f64 * QUICK_FEW_KICKS) as usize;
+            (descended(self, ids, kicks), QUICK_WINDOW)
         } else {
             // large maps: a descent with short moves first (cheap, and it ends shorter
             // than one with long moves), then moves of any length and a few kicks
@@ -443,6 +460,27 @@ const BISECTIONS: usize = 2;
 /// Turn cost (in step-cost units, 29 per straight step) of the low-turn variant.
 const DEFAULT_TURN: u32 = 15;
 
+/// `kicks` scaled by the waste of an order of `len` cells whose length is `objective`
+/// (step-cost units): its length over the lower bound (a straight step a link) less 1,
+/// over [`WASTE_OF_ONE`], within [`WASTE_SCALE`]. Kicks can only remove waste: a map the
+/// descent left near the bound (open indoor maps, boxes, sparse random ones) gains little
+/// from them, one it left far from it (dense random maps, rooms with one-wide doors)
+/// gains most (random 30 % 50x50: 1.1761 -> 1.1716 x LB, mean of seeds 1-6).
+fn by_waste(kicks: usize, objective: i64, len: usize) -> usize {
+    let floor = (len.max(2) - 1) as f64 * STRAIGHT as f64;
+    let waste = objective as f64 / floor - 1.0;
+    let (lo, hi) = WASTE_SCALE;
+    (kicks as f64 * (waste / WASTE_OF_ONE).clamp(lo, hi)).round() as usize
+}
+
+/// The waste (length over the lower bound, less 1) after the descent at which
+/// [`by_waste`] keeps the kicks by size: about that of random 20 % maps (50x50 seed 1:
+/// 0.130).
+const WASTE_OF_ONE: f64 = 0.13;
+
+/// The least and most [`by_waste`] scales the kicks by size.
+const WASTE_SCALE: (f64, f64) = (0.5, 2.0);
+
 /// Rounds of iterated local search for a map of `count` reachable cells: `per_cell`
 /// for each cell, counting small maps as [`SMALL`] cells (a kick on a small map is
 /// cheap, and its few candidates decide more there) but at most 10 a cell, and at most
@@ -639,5 +677,23 @@ pub(crate) fn thorough(
             &mut t_search,
             true,
         ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kicks_follow_the_waste_the_descent_left() {
+        let len = 1001;
+        let at = |waste: f64| ((1.0 + waste) * 1000.0 * STRAIGHT as f64).round() as i64;
+        // at random 20 % maps' waste, the kicks by size
+        assert_eq!(by_waste(1000, at(WASTE_OF_ONE), len), 1000);
+        // near the bound half, far from it twice, and no further either way
+        assert_eq!(by_waste(1000, at(0.0), len), 500);
+        assert_eq!(by_waste(1000, at(WASTE_OF_ONE / 4.0), len), 500);
+        assert_eq!(by_waste(1000, at(1.5 * WASTE_OF_ONE), len), 1500);
+        assert_eq!(by_waste(1000, at(5.0 * WASTE_OF_ONE), len), 2000);
     }
 }

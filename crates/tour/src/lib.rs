@@ -66,7 +66,8 @@ pub enum Effort {
     /// Greedy cover walks only, no local search: time about linear in the cells.
     Fast,
     /// The default: the shortest greedy walk improved for length by 2-opt, Or-opt and
-    /// Or-3opt with kicks (fewer a cell on larger maps) and, up to 20 000 reachable cells, a
+    /// Or-3opt with kicks (fewer a cell on larger maps, more where the descent left more
+    /// waste) and, up to 20 000 reachable cells, a
     /// low-turn variant;
     /// above 8 000 000 reachable cells the same as [`Effort::Fast`]. Time about linear.
     #[default]
