@@ -81,7 +81,7 @@ pub(crate) fn fast(
 /// Or-opt descent; up to [`QUICK_KICKS_UPTO`] cells also [`QUICK_KICKS`] kicks a cell,
 /// counting small maps as [`SMALL`] cells, up to [`QUICK_FEW_KICKS_UPTO`]
 /// [`QUICK_FEW_KICKS`] a cell, both scaled by the waste the descent left
-/// ([`by_waste`]), and above it a descent with short moves first and
+/// ([`by_waste`]; the second only down), and above it a descent with short moves first and
 /// [`QUICK_LARGE_KICKS`] a cell), then, up to [`QUICK_KICKS_UPTO`] cells, low-turn
 /// descents from that order that give [`crate::choose`] a walk with fewer turns to
 /// prefer when it is nearly as short: with a `reference` to beat,
@@ -220,7 +220,14 @@ impl Quick<'_> {
     fn length_search(&mut self, ids: &mut [u32]) {
         let n = self.board.targets;
         let descended = |q: &mut Self, ids: &mut [u32], kicks: usize| {
-            // the waste left once descended (small maps' orders are already)
+            // the waste left once descended (small maps' orders are already); above
+            // small maps, where time is short, never more kicks than by size
+            let (lo, hi) = WASTE_SCALE;
+            let scale = if n > QUICK_KICKS_UPTO {
+                (lo, 1.0)
+            } else {
+                (lo, hi)
+            };
             if n > QUICK_KICKS_UPTO {
                 let params = tsp::Params {
                     window: QUICK_WINDOW,
@@ -228,7 +235,7 @@ impl Quick<'_> {
                 };
                 tsp::improve(&mut q.m, ids, q.closed, &params, 0);
             }
-            by_waste(kicks, tsp::objective(&mut q.m, ids, 0), ids.len())
+            by_waste(kicks, tsp::objective(&mut q.m, ids, 0), ids.len(), scale)
         };
         let (kicks, window) = if n <= QUICK_KICKS_UPTO {
             (
@@ -462,14 +469,15 @@ const DEFAULT_TURN: u32 = 15;
 
 /// `kicks` scaled by the waste of an order of `len` cells whose length is `objective`
 /// (step-cost units): its length over the lower bound (a straight step a link) less 1,
-/// over [`WASTE_OF_ONE`], within [`WASTE_SCALE`]. Kicks can only remove waste: a map the
+/// over [`WASTE_OF_ONE`], within `(lo, hi)` ([`WASTE_SCALE`] on small maps, at most 1
+/// above them: random 20 % 250x250 1.080 -> 1.076 x LB at twice the time, over the 40x
+/// `paper` target of docs/performance.md). Kicks can only remove waste: a map the
 /// descent left near the bound (open indoor maps, boxes, sparse random ones) gains little
 /// from them, one it left far from it (dense random maps, rooms with one-wide doors)
 /// gains most (random 30 % 50x50: 1.1761 -> 1.1716 x LB, mean of seeds 1-6).
-fn by_waste(kicks: usize, objective: i64, len: usize) -> usize {
+fn by_waste(kicks: usize, objective: i64, len: usize, (lo, hi): (f64, f64)) -> usize {
     let floor = (len.max(2) - 1) as f64 * STRAIGHT as f64;
     let waste = objective as f64 / floor - 1.0;
-    let (lo, hi) = WASTE_SCALE;
     (kicks as f64 * (waste / WASTE_OF_ONE).clamp(lo, hi)).round() as usize
 }
 
@@ -478,7 +486,7 @@ fn by_waste(kicks: usize, objective: i64, len: usize) -> usize {
 /// 0.130).
 const WASTE_OF_ONE: f64 = 0.13;
 
-/// The least and most [`by_waste`] scales the kicks by size.
+/// The least and most [`by_waste`] scales the kicks by size on small maps.
 const WASTE_SCALE: (f64, f64) = (0.5, 2.0);
 
 /// Rounds of iterated local search for a map of `count` reachable cells: `per_cell`
@@ -689,11 +697,25 @@ mod tests {
         let len = 1001;
         let at = |waste: f64| ((1.0 + waste) * 1000.0 * STRAIGHT as f64).round() as i64;
         // at random 20 % maps' waste, the kicks by size
-        assert_eq!(by_waste(1000, at(WASTE_OF_ONE), len), 1000);
+        assert_eq!(by_waste(1000, at(WASTE_OF_ONE), len, WASTE_SCALE), 1000);
         // near the bound half, far from it twice, and no further either way
-        assert_eq!(by_waste(1000, at(0.0), len), 500);
-        assert_eq!(by_waste(1000, at(WASTE_OF_ONE / 4.0), len), 500);
-        assert_eq!(by_waste(1000, at(1.5 * WASTE_OF_ONE), len), 1500);
-        assert_eq!(by_waste(1000, at(5.0 * WASTE_OF_ONE), len), 2000);
+        assert_eq!(by_waste(1000, at(0.0), len, WASTE_SCALE), 500);
+        assert_eq!(
+            by_waste(1000, at(WASTE_OF_ONE / 4.0), len, WASTE_SCALE),
+            500
+        );
+        assert_eq!(
+            by_waste(1000, at(1.5 * WASTE_OF_ONE), len, WASTE_SCALE),
+            1500
+        );
+        assert_eq!(
+            by_waste(1000, at(5.0 * WASTE_OF_ONE), len, WASTE_SCALE),
+            2000
+        );
+        // above small maps never more than by size
+        assert_eq!(
+            by_waste(1000, at(5.0 * WASTE_OF_ONE), len, (0.5, 1.0)),
+            1000
+        );
     }
 }
