@@ -17,6 +17,8 @@
 //! (decomposition, order, transitions; not making the map, nor metrics). Figures are
 //! medians over the runs. A planner whose first run on a map exceeds the slow-run limit
 //! is run only once there; one that exceeds the cap is stopped and not run on larger maps.
+//! On each map the planners take turns, run by run, so that their ratios hold on a
+//! machine whose speed drifts.
 //!
 //! Timings depend on the machine and its load, so nothing here runs in CI.
 
@@ -380,58 +382,72 @@ pub fn cases(settings: &Settings) -> (Vec<Case>, Option<String>) {
     (cases, note)
 }
 
-/// Measure every map with every planner, reporting progress on stderr.
+/// One planner's runs on one map while they are made.
+struct Runs {
+    planner: &'static str,
+    runs: Vec<Measure>,
+    /// Set when the runs stopped early (over the cap, failed) or by the slow-run rule.
+    done: Option<Outcome>,
+}
+
+/// Measure every map with every planner, reporting progress on stderr. On each map the
+/// planners take turns run by run, so that a change in the machine's speed (a shared
+/// machine's is not steady) falls on all of them alike and the ratios between them
+/// hold.
 pub fn measure(exe: &Path, settings: &Settings) -> Result<(Vec<Row>, Option<String>)> {
     let (cases, note) = cases(settings);
     let mut rows = Vec::new();
-    for planner in PLANNERS {
-        let mut over_cap = false;
-        for case in &cases {
+    let mut over_cap = [false; PLANNERS.len()];
+    for case in &cases {
+        // the shared maps are measured whatever happened on the random series
+        let random = matches!(case, Case::Random(_));
+        let mut turns: Vec<(usize, Runs)> = Vec::new();
+        for (p, planner) in PLANNERS.into_iter().enumerate() {
             if matches!(case, Case::Indoor { .. }) && !INDOOR_PLANNERS.contains(&planner) {
                 continue;
             }
-            // the shared map is measured whatever happened on the random series
-            let random = matches!(case, Case::Random(_));
-            if over_cap && random {
-                rows.push(Row {
-                    case: case.clone(),
+            let done = (over_cap[p] && random).then_some(Outcome::Skipped);
+            turns.push((
+                p,
+                Runs {
                     planner,
-                    outcome: Outcome::Skipped,
-                });
-                continue;
-            }
-            eprint!("{planner:>6} {:<24}", case.name());
-            let mut runs = Vec::new();
-            let mut outcome = None;
-            for k in 0..settings.runs.max(1) {
-                match child(exe, case, planner, settings.cap) {
+                    runs: Vec::new(),
+                    done,
+                },
+            ));
+        }
+        for _ in 0..settings.runs.max(1) {
+            for (p, r) in turns.iter_mut().filter(|(_, r)| r.done.is_none()) {
+                match child(exe, case, r.planner, settings.cap) {
                     Ok(Some(m)) => {
-                        eprint!(" {}", xtask::fmt_time(m.time));
+                        eprintln!(
+                            "{:>13} {:<34} {}",
+                            r.planner,
+                            case.name(),
+                            xtask::fmt_time(m.time)
+                        );
                         let slow = m.time > settings.slow;
-                        runs.push(m);
-                        if k == 0 && slow {
-                            break;
+                        r.runs.push(m);
+                        if r.runs.len() == 1 && slow {
+                            r.done = Some(Outcome::Done(std::mem::take(&mut r.runs)));
                         }
                     }
                     Ok(None) => {
-                        eprint!(" over the cap");
-                        outcome = Some(Outcome::OverCap);
+                        eprintln!("{:>13} {:<34} over the cap", r.planner, case.name());
+                        r.done = Some(Outcome::OverCap);
                         if random {
-                            over_cap = true;
+                            over_cap[*p] = true;
                         }
-                        break;
                     }
-                    Err(e) => {
-                        outcome = Some(Outcome::Failed(format!("{e:#}")));
-                        break;
-                    }
+                    Err(e) => r.done = Some(Outcome::Failed(format!("{e:#}"))),
                 }
             }
-            eprintln!();
+        }
+        for (_, r) in turns {
             rows.push(Row {
                 case: case.clone(),
-                planner,
-                outcome: outcome.unwrap_or(Outcome::Done(runs)),
+                planner: r.planner,
+                outcome: r.done.unwrap_or(Outcome::Done(r.runs)),
             });
         }
     }
@@ -479,7 +495,9 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
          and the 512 x 512 Moving AI map `maze512-32-9`, each planned from the free cell of \
          its largest component nearest the lower-left corner, 8-connected, default options \
          (the indoor maps of the last table: 4-connected). \
-         Each run is its own process on one thread. **Time** is the wall time of \
+         Each run is its own process on one thread; on each map the planners take \
+         turns, run by run, so that a drift in the machine's speed falls on all alike. \
+         **Time** is the wall time of \
          `boustro::plan` (decomposition, order, transitions; not making or reading the map, \
          nor metrics), the **median of {} runs** (fewer where the column says so: a first \
          run over {} is not repeated). **Per cell** is that time divided by the free cells \
