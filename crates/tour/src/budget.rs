@@ -219,32 +219,12 @@ impl Quick<'_> {
     /// ([`by_waste`]), and above a descent with short moves first.
     fn length_search(&mut self, ids: &mut [u32]) {
         let n = self.board.targets;
-        let descended = |q: &mut Self, ids: &mut [u32], kicks: usize| {
-            // the waste left once descended (small maps' orders are already); above
-            // small maps, where time is short, never more kicks than by size
-            let (lo, hi) = WASTE_SCALE;
-            let scale = if n > QUICK_KICKS_UPTO {
-                (lo, 1.0)
-            } else {
-                (lo, hi)
-            };
-            if n > QUICK_KICKS_UPTO {
-                let params = tsp::Params {
-                    window: QUICK_WINDOW,
-                    ..q.base
-                };
-                tsp::improve(&mut q.m, ids, q.closed, &params, 0);
-            }
-            by_waste(kicks, tsp::objective(&mut q.m, ids, 0), ids.len(), scale)
-        };
         let (kicks, window) = if n <= QUICK_KICKS_UPTO {
-            (
-                descended(self, ids, kicks_for(n, QUICK_KICKS)),
-                QUICK_WINDOW,
-            )
+            let kicks = kicks_for(n, QUICK_KICKS);
+            (self.kicks_by_waste(ids, kicks), QUICK_WINDOW)
         } else if n <= QUICK_FEW_KICKS_UPTO {
             let kicks = (n as f64 * QUICK_FEW_KICKS) as usize;
-            (descended(self, ids, kicks), QUICK_WINDOW)
+            (self.kicks_by_waste(ids, kicks), QUICK_WINDOW)
         } else {
             // large maps: a descent with short moves first (cheap, and it ends shorter
             // than one with long moves), then moves of any length and a few kicks
@@ -260,6 +240,24 @@ impl Quick<'_> {
             ..self.base
         };
         tsp::improve(&mut self.m, ids, self.closed, &params, kicks);
+    }
+
+    /// `kicks` scaled by the waste the descent of `ids` leaves ([`by_waste`]): small
+    /// maps' orders are descended already; above [`QUICK_KICKS_UPTO`] cells `ids` is
+    /// descended here first, and the waste only lowers the kicks (time is short there).
+    fn kicks_by_waste(&mut self, ids: &mut [u32], kicks: usize) -> usize {
+        let (lo, hi) = WASTE_SCALE;
+        let scale = if self.board.targets > QUICK_KICKS_UPTO {
+            let params = tsp::Params {
+                window: QUICK_WINDOW,
+                ..self.base
+            };
+            tsp::improve(&mut self.m, ids, self.closed, &params, 0);
+            (lo, 1.0)
+        } else {
+            (lo, hi)
+        };
+        by_waste(kicks, tsp::objective(&mut self.m, ids, 0), ids.len(), scale)
     }
 
     /// The shortest walk (order `ids`) and, up to [`QUICK_KICKS_UPTO`] cells, the
