@@ -211,6 +211,11 @@ pub struct Measure {
 }
 
 impl Measure {
+    /// The walk's length over the lower bound (covered cells - 1).
+    fn length_over_bound(&self) -> f64 {
+        self.length_milli as f64 / 1000.0 / (self.reachable.max(2) - 1) as f64
+    }
+
     fn to_line(self) -> String {
         format!(
             "{} {} {} {} {} {} {} {}",
@@ -567,7 +572,7 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                         m.cols,
                         m.reachable,
                         m.segments,
-                        m.length_milli as f64 / 1000.0 / (m.reachable.max(2) - 1) as f64,
+                        m.length_over_bound(),
                         runs.len(),
                         xtask::fmt_time(time),
                         per_cell * 1e9,
@@ -629,8 +634,7 @@ fn summary(rows: &[Row], case: &Case, planner: &str) -> Option<(Duration, f64, u
     };
     let m = runs.first()?;
     let time = median(runs.iter().map(|m| m.time).collect());
-    let ratio = m.length_milli as f64 / 1000.0 / (m.reachable.max(2) - 1) as f64;
-    Some((time, ratio, m.reachable))
+    Some((time, m.length_over_bound(), m.reachable))
 }
 
 /// The section that sets `best` against `paper` on every map, with [`target`].
