@@ -307,7 +307,7 @@ impl Quick<'_> {
         if turns < below {
             return;
         }
-        let descents: &[u32] = if turns as f64 > HOPELESS_TURNS * below as f64 {
+        let descents: &[u32] = if turns > HOPELESS_TURNS * below {
             &[]
         } else {
             &[MID_TURN, DEFAULT_TURN]
@@ -409,11 +409,8 @@ const REF_SHORTEN_TURN: u32 = 10;
 const REF_REACH: f64 = 1.15;
 
 /// [`quick`] tries no low-turn descent when the shortest walk has more than this many
-/// times the turns to beat: the descents at [`MID_TURN`] and [`DEFAULT_TURN`] remove at
-/// most about a fifth of its turns (random 20 % 50x50 seeds 1-6: from 1.10-1.22 times
-/// the turns to beat down to 0.997-0.999; from 1.6-1.8 times on random 10 % maps,
-/// den312d, random-32-32-10 and H2 the first ends at 1.3-1.6 times).
-const HOPELESS_TURNS: f64 = 1.3;
+/// times the turns to beat (a descent removes about a fifth of the turns).
+const HOPELESS_TURNS: usize = 2;
 
 /// Reachable cells up to which [`quick`] kicks and adds the low-turn descent.
 const QUICK_KICKS_UPTO: usize = 20_000;
