@@ -361,29 +361,41 @@ fn child(exe: &Path, case: &Case, planner: &str, cap: Duration) -> Result<Option
 /// The maps measured, smallest random map first, then the shared maps if present.
 pub fn cases(settings: &Settings) -> (Vec<Case>, Option<String>) {
     let mut cases: Vec<Case> = SIDES.iter().map(|&s| Case::Random(s)).collect();
-    let note = match &settings.shared_maps {
-        Some(dir) if dir.join(SHARED).is_file() => {
-            cases.push(Case::File(dir.join(SHARED)));
-            for (rel, _) in INDOOR {
-                if dir.join(rel).is_file() {
-                    for tool_cells in INDOOR_TOOLS {
-                        cases.push(Case::Indoor {
-                            path: dir.join(rel),
-                            tool_cells,
-                        });
-                    }
-                }
-            }
-            None
-        }
-        Some(dir) => Some(format!(
-            "The shared map `{SHARED}` was not found under `{}`, so its rows are missing.",
-            dir.display()
-        )),
-        None => Some(format!(
-            "The shared maps were not found (set `BOUSTRO_SHARED_MAPS`), so `{SHARED}` is missing."
-        )),
+    let Some(dir) = &settings.shared_maps else {
+        return (
+            cases,
+            Some(format!(
+                "The shared maps were not found (set `BOUSTRO_SHARED_MAPS`), so `{SHARED}` \
+                 and the indoor maps are missing."
+            )),
+        );
     };
+    // each shared map on its own: one that is absent leaves only its own rows out
+    let mut missing = Vec::new();
+    if dir.join(SHARED).is_file() {
+        cases.push(Case::File(dir.join(SHARED)));
+    } else {
+        missing.push(SHARED);
+    }
+    for (rel, _) in INDOOR {
+        if !dir.join(rel).is_file() {
+            missing.push(rel);
+            continue;
+        }
+        for tool_cells in INDOOR_TOOLS {
+            cases.push(Case::Indoor {
+                path: dir.join(rel),
+                tool_cells,
+            });
+        }
+    }
+    let note = (!missing.is_empty()).then(|| {
+        format!(
+            "Not found under `{}`, so their rows are missing: `{}`.",
+            dir.display(),
+            missing.join("`, `")
+        )
+    });
     (cases, note)
 }
 
@@ -790,6 +802,41 @@ mod tests {
         };
         assert_eq!(Measure::parse(&m.to_line()).unwrap(), m);
         assert!(Measure::parse("1 2 3").is_err());
+    }
+
+    #[test]
+    fn each_shared_map_is_measured_when_present() {
+        let dir = std::env::temp_dir().join(format!("xtask-scaling-cases-{}", std::process::id()));
+        let tb3 = dir.join(INDOOR[0].0);
+        std::fs::create_dir_all(tb3.parent().unwrap()).unwrap();
+        std::fs::write(&tb3, "").unwrap();
+        let settings = |shared_maps| Settings {
+            runs: 1,
+            cap: Duration::from_secs(1),
+            slow: Duration::from_secs(1),
+            shared_maps,
+        };
+        // the maze absent, one indoor map present: its rows stay, the others are named
+        let (found, note) = cases(&settings(Some(dir.clone())));
+        let indoor: Vec<u32> = found
+            .iter()
+            .filter_map(|c| match c {
+                Case::Indoor { path, tool_cells } if *path == tb3 => Some(*tool_cells),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(indoor, INDOOR_TOOLS);
+        assert_eq!(found.len(), SIDES.len() + INDOOR_TOOLS.len());
+        let note = note.expect("a note on the missing maps");
+        assert!(
+            note.contains(SHARED) && note.contains(INDOOR[1].0),
+            "{note}"
+        );
+        assert!(!note.contains(INDOOR[0].0), "{note}");
+        let (found, note) = cases(&settings(None));
+        assert_eq!(found.len(), SIDES.len());
+        assert!(note.is_some());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
