@@ -6,7 +6,7 @@ use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 use std::collections::HashMap;
 
 /// Cells with compact ids and the exact distances to the cells around each (from which
-/// the neighbour lists are read: about 70 bytes a cell in all).
+/// the neighbour lists are read: about 125 bytes a cell in all).
 pub(crate) struct Metric<'b> {
     board: &'b Board,
     /// Board position of each id.
@@ -31,9 +31,10 @@ pub(crate) struct Metric<'b> {
 
 /// The exact distances from `p` to the cells of its box (`row`, `SIDE * SIDE` entries,
 /// `u8::MAX` where farther than [`TABLE_RADIUS`]). A walk of cost at most
-/// `TABLE_RADIUS` has at most four steps (five cost at least 145), and one that leaves
-/// the box cannot come back into it within four, so relaxing legal steps four times
-/// inside the box is exact. `offset` is [`box_offsets`] for the board's width.
+/// `TABLE_RADIUS` has at most `BOX + 1` steps (`BOX + 2` cost more), and one that
+/// leaves the box (`BOX + 1` steps out) cannot come back into it within them, so
+/// relaxing legal steps `BOX + 1` times inside the box is exact. `offset` is
+/// [`box_offsets`] for the board's width.
 fn box_distances(board: &Board, p: usize, offset: &[isize; BOX_CELLS], row: &mut [u8]) {
     let center = (BOX * SIDE + BOX) as usize;
     row[center] = 0;
@@ -43,7 +44,7 @@ fn box_distances(board: &Board, p: usize, offset: &[isize; BOX_CELLS], row: &mut
     let mut in_next = [false; BOX_CELLS];
     frontier[0] = center as u8;
     let mut nf = 1;
-    for _ in 0..4 {
+    for _ in 0..=BOX {
         let mut nn = 0;
         for &b in &frontier[..nf] {
             let q = (p as isize + offset[b as usize]) as usize;
@@ -150,8 +151,10 @@ fn box_offsets(w: usize) -> [isize; BOX_CELLS] {
 /// direction order).
 const STEPS: [(i32, i32); 8] = boustro_grid::Connectivity::EIGHT_OFFSETS;
 
-/// Half the side of the distance box kept per cell.
-const BOX: i32 = 3;
+/// Half the side of the distance box kept per cell (9 x 9: against 7 x 7, a fifth
+/// fewer distance searches and 3-6 % less time on 50x50 random and room maps and
+/// random 20 % 500x500, the same walks, for 32 more bytes a cell).
+const BOX: i32 = 4;
 const SIDE: i32 = 2 * BOX + 1;
 /// Distances up to this many step-cost units are kept in the box table.
 const TABLE_RADIUS: u32 = BOX as u32 * DIAGONAL;
@@ -216,6 +219,8 @@ impl<'b> Metric<'b> {
                 }
             }
             keys[..nk].sort_unstable();
+            // (the nearest NEAR_CAP: the default radius has at most 28)
+            nk = nk.min(NEAR_CAP);
             let from = list.len();
             list.extend(keys[..nk].iter().map(|&k| k as u8));
             if is_open {
@@ -264,7 +269,7 @@ impl<'b> Metric<'b> {
     /// The first entries of `a`'s neighbour list, up to distance `radius`.
     fn near(&self, a: u32, radius: u32) -> Near {
         let mut out = Near {
-            buf: [(0, 0); 64],
+            buf: [(0, 0); NEAR_CAP],
             len: 0,
         };
         let row = &self.table[a as usize * (SIDE * SIDE) as usize..][..(SIDE * SIDE) as usize];
@@ -380,9 +385,12 @@ impl<'b> Metric<'b> {
     }
 }
 
-/// A neighbour list on the stack (at most 48 entries, nearest first).
+/// Most entries of a neighbour list (the cells within 3 straight steps: at most 28).
+const NEAR_CAP: usize = 32;
+
+/// A neighbour list on the stack (at most [`NEAR_CAP`] entries, nearest first).
 pub(crate) struct Near {
-    buf: [(u32, u32); 64],
+    buf: [(u32, u32); NEAR_CAP],
     len: usize,
 }
 

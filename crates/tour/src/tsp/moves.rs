@@ -245,6 +245,49 @@ impl<O: Positions> Tour<O> {
         floor
     }
 
+    /// What taking the chain at positions `s..=e` out adds to [`Tour::chain_screen`],
+    /// the same wherever it goes: the lower bound of the new link `(s - 1, e + 1)` less
+    /// the two links it replaces, less the turn cost of the turns now at their ends.
+    pub(super) fn removal_part(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
+        let at = |j: usize| self.seq.get(j);
+        let mut part = -(m.d(at(s - 1), at(s)) as i64);
+        if e + 1 < self.n() {
+            part += m.table_or_lower(at(s - 1), at(e + 1)).0 as i64 - m.d(at(e), at(e + 1)) as i64;
+        }
+        if self.params.turn > 0 {
+            let ends: &[usize] = if e == s {
+                &[s - 1, s, s + 1]
+            } else {
+                &[s - 1, s, e, e + 1]
+            };
+            let turns = ends.iter().filter(|&&j| self.turns_at(m, j)).count();
+            part -= self.params.turn as i64 * turns as i64;
+        }
+        part
+    }
+
+    /// A lower bound on what [`Move::Chain`] `mv` of the chain ending at `e` can gain
+    /// back from its [`Tour::removal_part`]: [`Tour::link_delta`]'s first floor (new
+    /// links by their table distances or lower bounds, no search) less the turn cost of
+    /// every turn whose cell's links change. At 0 or above the move cannot improve the
+    /// objective, and needs no closer look.
+    pub(super) fn chain_screen(&self, m: &mut Metric<'_>, removal: i64, e: usize, mv: Move) -> i64 {
+        let Move::Chain { s, k, rev, .. } = mv else {
+            return i64::MIN;
+        };
+        let at = |j: usize| self.seq.get(j);
+        let (x, y) = if rev { (e, s) } else { (s, e) };
+        let mut screen = removal + m.table_or_lower(at(k), at(x)).0 as i64;
+        if k + 1 < self.n() {
+            screen += m.table_or_lower(at(y), at(k + 1)).0 as i64 - m.d(at(k), at(k + 1)) as i64;
+        }
+        if self.params.turn > 0 {
+            let turns = usize::from(self.turns_at(m, k)) + usize::from(self.turns_at(m, k + 1));
+            screen -= self.params.turn as i64 * turns as i64;
+        }
+        screen
+    }
+
     /// `objective after - objective before` for a move.
     pub(super) fn delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
         let n = self.n();

@@ -180,14 +180,11 @@ impl<O: Positions> Tour<O> {
         }
         // Or-opt: a chain next to the link moved next to a neighbour of its ends
         for len in 1..=self.params.max_chain {
-            let mut starts = Vec::with_capacity(2);
-            if i + 1 > len {
-                starts.push(i + 1 - len);
-            }
-            if i + len <= last {
-                starts.push(i + 1);
-            }
-            for s in starts {
+            let starts = [
+                (i + 1 > len).then(|| i + 1 - len),
+                (i + len <= last).then_some(i + 1),
+            ];
+            for s in starts.into_iter().flatten() {
                 let e = s + len - 1;
                 if s == 0 || e > last {
                     continue;
@@ -201,6 +198,7 @@ impl<O: Positions> Tour<O> {
                 // that end (the chain after c) or after it (the chain before c)
                 let (ax, ay) = (m.adjacent(x), m.adjacent(y));
                 let ends = [(ax.items(), true), (ay.items(), false)];
+                let removal = self.removal_part(m, s, e);
                 for &(near, at_x) in &ends[..if len == 1 { 1 } else { 2 }] {
                     for &(c, _) in near {
                         let Some(j) = self.pos(c) else { continue };
@@ -209,6 +207,9 @@ impl<O: Positions> Tour<O> {
                                 continue;
                             }
                             let mv = Move::Chain { s, len, k, rev };
+                            if self.chain_screen(m, removal, e, mv) >= 0 {
+                                continue;
+                            }
                             if let Some(d) = try_move(self, m, mv) {
                                 return Some((mv, d));
                             }
@@ -243,6 +244,7 @@ impl<O: Positions> Tour<O> {
                     if len > w {
                         continue;
                     }
+                    let removal = self.removal_part(m, s, t);
                     for end in [s, t] {
                         let near = m.adjacent(self.seq.get(end));
                         for &(x, _) in near.items() {
@@ -252,6 +254,9 @@ impl<O: Positions> Tour<O> {
                                     continue;
                                 }
                                 let mv = Move::Chain { s, len, k, rev };
+                                if self.chain_screen(m, removal, t, mv) >= 0 {
+                                    continue;
+                                }
                                 if let Some(d) = try_move(self, m, mv) {
                                     return Some((mv, d));
                                 }
@@ -263,14 +268,12 @@ impl<O: Positions> Tour<O> {
         }
         // Or-opt: a chain with an end c next to a (or b) moved into the link, c beside a
         // (or b): c first or last in the chain, either way round to put it there
-        let close = |l: &[(u32, u32)]| {
-            l.iter()
+        for (near, at_a) in [(na, true), (nb, false)] {
+            for c in near
+                .iter()
                 .take_while(|&&(_, d)| d <= DIAGONAL)
                 .map(|&(c, _)| c)
-                .collect::<Vec<u32>>()
-        };
-        for (near, at_a) in [(close(na), true), (close(nb), false)] {
-            for c in near {
+            {
                 let Some(j) = self.pos(c) else { continue };
                 for len in 1..=self.params.max_chain {
                     // c the chain's first cell, then its last: beside a the first goes
