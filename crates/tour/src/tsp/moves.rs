@@ -153,32 +153,7 @@ impl<O: Positions> Tour<O> {
         let mut r = Run::default();
         let n = self.n();
         for k in lo..=hi.min(n - 1) {
-            let src = match mv {
-                Move::Reverse(p, q) if k >= p && k <= q => p + q - k,
-                Move::Reverse(..) => k,
-                Move::Chain { s, len, k: at, rev } => {
-                    let e = s + len - 1;
-                    if at > e {
-                        // positions s..=at: the part after the chain moves left, chain at the end
-                        if k < s || k > at {
-                            k
-                        } else if k + len <= at {
-                            k + len
-                        } else {
-                            let off = k - (at + 1 - len);
-                            if rev { e - off } else { s + off }
-                        }
-                    } else if k <= at || k > e {
-                        k
-                    } else if k <= at + len {
-                        let off = k - (at + 1);
-                        if rev { e - off } else { s + off }
-                    } else {
-                        k - len
-                    }
-                }
-            };
-            r.push(self.seq.get(src));
+            r.push(self.seq.get(source_position(mv, k)));
         }
         r
     }
@@ -340,6 +315,50 @@ impl<O: Positions> Tour<O> {
         }
     }
 
+    /// [`Tour::delta`] from the move's exact change of the link lengths `links`
+    /// ([`Tour::link_delta`] below its bound): the turn cost of the turns at the cells
+    /// whose links change, after the move less before (inside a reversed stretch or a
+    /// moved chain every turn stays).
+    pub(super) fn delta_from_links(&self, m: &mut Metric<'_>, mv: Move, links: i64) -> i64 {
+        let turn = self.params.turn as i64;
+        if turn == 0 {
+            return links;
+        }
+        let n = self.n();
+        let mut at = [usize::MAX; 6];
+        match mv {
+            Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
+            Move::Chain { s, len, k, .. } => {
+                let e = s + len - 1;
+                at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
+            }
+        }
+        at.sort_unstable();
+        let mut change = 0i64;
+        let mut last = usize::MAX;
+        for &j in &at {
+            if j == last || j >= n {
+                continue;
+            }
+            last = j;
+            change -= i64::from(self.turns_at(m, j));
+            // the turn at the cell's place after the move, from its new neighbours
+            let a = after_position(mv, j);
+            if a == 0 || a + 1 >= n {
+                continue;
+            }
+            let (u, v, w) = (
+                self.seq.get(source_position(mv, a - 1)),
+                self.seq.get(j),
+                self.seq.get(source_position(mv, a + 1)),
+            );
+            let (duv, dvw) = (m.d_new(u, v), m.d_new(v, w));
+            let (h1, h2) = (heading(m, u, v, duv), heading(m, v, w, dvw));
+            change += i64::from(h1 == JUMP || h2 == JUMP || h1 != h2);
+        }
+        links + turn * change
+    }
+
     /// The turns now at the cells whose turn can change under `mv` (the ends of the
     /// links it replaces; inside a reversed stretch every turn stays).
     pub(super) fn turns_at_changed(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
@@ -434,5 +453,66 @@ impl<O: Positions> Tour<O> {
 
     pub(super) fn pos(&self, c: u32) -> Option<usize> {
         self.seq.pos(c)
+    }
+}
+
+/// The position before `mv` of the cell at position `k` after it.
+fn source_position(mv: Move, k: usize) -> usize {
+    match mv {
+        Move::Reverse(p, q) if k >= p && k <= q => p + q - k,
+        Move::Reverse(..) => k,
+        Move::Chain { s, len, k: at, rev } => {
+            let e = s + len - 1;
+            if at > e {
+                // positions s..=at: the part after the chain moves left, chain at the end
+                if k < s || k > at {
+                    k
+                } else if k + len <= at {
+                    k + len
+                } else {
+                    let off = k - (at + 1 - len);
+                    if rev { e - off } else { s + off }
+                }
+            } else if k <= at || k > e {
+                k
+            } else if k <= at + len {
+                let off = k - (at + 1);
+                if rev { e - off } else { s + off }
+            } else {
+                k - len
+            }
+        }
+    }
+}
+
+/// The position after `mv` of the cell at position `j` before it (the inverse of
+/// [`source_position`]).
+fn after_position(mv: Move, j: usize) -> usize {
+    match mv {
+        Move::Reverse(p, q) if j >= p && j <= q => p + q - j,
+        Move::Reverse(..) => j,
+        Move::Chain { s, len, k, rev } => {
+            let e = s + len - 1;
+            let (first, off) = if k > e {
+                // the chain ends at k; the part after it moves left
+                if j > e && j <= k {
+                    return j - len;
+                }
+                (k + 1 - len, j.wrapping_sub(s))
+            } else {
+                // the chain starts after k; the part from k + 1 to the chain moves right
+                if j > k && j < s {
+                    return j + len;
+                }
+                (k + 1, j.wrapping_sub(s))
+            };
+            if j < s || j > e {
+                j
+            } else if rev {
+                first + len - 1 - off
+            } else {
+                first + off
+            }
+        }
     }
 }

@@ -125,21 +125,20 @@ impl<O: Positions> Tour<O> {
         let na = m.neighbours(a);
         let nb = m.neighbours(b);
         let (na, nb) = (na.items(), nb.items());
-        // a move changes turns at six cells at most: skip it unless its links alone come
-        // within that much of an improvement
-        let slack = 6 * self.params.turn as i64;
         let turn = self.params.turn as i64;
         let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
-            let ld = t.link_delta(m, mv, slack);
-            if ld >= slack {
-                return None;
-            }
             // turns can only change at the ends of the changed links: the move cannot
-            // improve by more than the turns there now
-            if turn > 0 && ld - turn * t.turns_at_changed(m, mv) >= 0 {
+            // improve unless its links alone come within the turns there now
+            let spare = if turn > 0 {
+                turn * t.turns_at_changed(m, mv)
+            } else {
+                0
+            };
+            let ld = t.link_delta(m, mv, spare);
+            if ld >= spare {
                 return None;
             }
-            let d = if slack == 0 { ld } else { t.delta(m, mv) };
+            let d = t.delta_from_links(m, mv, ld);
             (d < 0).then_some(d)
         };
         // 2-opt: new link (a, c)
@@ -190,8 +189,9 @@ impl<O: Positions> Tour<O> {
                     continue;
                 }
                 let (x, y) = (self.seq.get(s), self.seq.get(e));
-                if self.removal_floor(m, s, e) >= slack {
-                    // no insertion can make up for taking the chain out
+                if self.removal_floor(m, s, e) >= 6 * turn {
+                    // no insertion can make up for taking the chain out, even with the
+                    // turns at the six cells a move changes
                     continue;
                 }
                 // next to a unit-step neighbour c of the end it is put beside: c before

@@ -206,8 +206,8 @@ fn stay_below_keeps_the_goal_while_it_shortens() {
     }
 }
 
-/// The moves' deltas are exact and every move undoes, on an array and on two-level
-/// lists (blocks of three cells, and one block).
+/// The moves' deltas are exact (both ways of computing them) and every move undoes, on
+/// an array and on two-level lists (blocks of three cells, and one block).
 #[test]
 fn delta_matches_full_recount() {
     delta_matches_full_recount_on(order::Flat::new);
@@ -270,6 +270,9 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             let before = objective(&mut m, &t.seq.to_vec(), 10);
             let original = t.seq.to_vec();
             let d = t.delta(&mut m, mv);
+            // the same from the exact link change and the turns at the changed cells
+            let links = t.link_delta(&mut m, mv, i64::MAX);
+            assert_eq!(t.delta_from_links(&mut m, mv, links), d, "{mv:?}");
             t.apply_tracked(&mut m, mv);
             let after = objective(&mut m, &t.seq.to_vec(), 10);
             assert_eq!(after - before, d, "closed {closed}: {mv:?}");
