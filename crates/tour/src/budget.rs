@@ -445,7 +445,7 @@ const QUICK_SEARCH_LIMIT_LARGE: usize = 1600;
 const QUICK_WINDOW_LARGE: usize = 1000;
 
 /// Reachable cells above which [`Effort::Normal`] keeps the greedy walks only (the
-/// neighbour table takes about 130 bytes a cell: 400 MB at 3 million cells).
+/// neighbour table takes about 100 bytes a cell: 300 MB at 3 million cells).
 const QUICK_UPTO: usize = 8_000_000;
 
 /// Continuations: from the result of variant `from`, steps of (turn cost, kicks per

@@ -6,7 +6,7 @@ use crate::board::{Board, DIAGONAL, STRAIGHT, Search};
 use std::collections::HashMap;
 
 /// Cells with compact ids and the exact distances to the cells around each (from which
-/// the neighbour lists are read: about 125 bytes a cell in all).
+/// the neighbour lists are read: about 95 bytes a cell in all).
 pub(crate) struct Metric<'b> {
     board: &'b Board,
     /// Board position of each id.
@@ -151,10 +151,11 @@ fn box_offsets(w: usize) -> [isize; BOX_CELLS] {
 /// direction order).
 const STEPS: [(i32, i32); 8] = boustro_grid::Connectivity::EIGHT_OFFSETS;
 
-/// Half the side of the distance box kept per cell (9 x 9: against 7 x 7, a fifth
-/// fewer distance searches and 3-6 % less time on 50x50 random and room maps and
-/// random 20 % 500x500, the same walks, for 32 more bytes a cell).
-const BOX: i32 = 4;
+/// Half the side of the distance box kept per cell (7 x 7; 9 x 9 gave a fifth fewer
+/// distance searches and 3-6 % less time on 50x50 maps, but 8 % more on random 20 %
+/// 500x500 and 20 % more on 4-connected depot at `--tool-cells 2`, for 32 more bytes a
+/// cell).
+const BOX: i32 = 3;
 const SIDE: i32 = 2 * BOX + 1;
 /// Distances up to this many step-cost units are kept in the box table.
 const TABLE_RADIUS: u32 = BOX as u32 * DIAGONAL;
