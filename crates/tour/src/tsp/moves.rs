@@ -316,10 +316,19 @@ impl<O: Positions> Tour<O> {
     }
 
     /// [`Tour::delta`] from the move's exact change of the link lengths `links`
-    /// ([`Tour::link_delta`] below its bound): the turn cost of the turns at the cells
-    /// whose links change, after the move less before (inside a reversed stretch or a
-    /// moved chain every turn stays).
-    pub(super) fn delta_from_links(&self, m: &mut Metric<'_>, mv: Move, links: i64) -> i64 {
+    /// ([`Tour::link_delta`] below its bound) and the turns now at the cells whose links
+    /// change, `before` ([`Tour::turns_at_changed`]): the turn cost of their turns after
+    /// the move less `before` (inside a reversed stretch or a moved chain every turn
+    /// stays). Exact below `bound`; at or above it, possibly only a lower bound on it
+    /// (the turns after are counted until they settle that).
+    pub(super) fn delta_from_links(
+        &self,
+        m: &mut Metric<'_>,
+        mv: Move,
+        links: i64,
+        before: i64,
+        bound: i64,
+    ) -> i64 {
         let turn = self.params.turn as i64;
         if turn == 0 {
             return links;
@@ -334,14 +343,17 @@ impl<O: Positions> Tour<O> {
             }
         }
         at.sort_unstable();
-        let mut change = 0i64;
+        let mut delta = links - turn * before;
         let mut last = usize::MAX;
         for &j in &at {
+            if delta >= bound {
+                // the turns after can only add
+                break;
+            }
             if j == last || j >= n {
                 continue;
             }
             last = j;
-            change -= i64::from(self.turns_at(m, j));
             // the turn at the cell's place after the move, from its new neighbours
             let a = after_position(mv, j);
             if a == 0 || a + 1 >= n {
@@ -354,9 +366,9 @@ impl<O: Positions> Tour<O> {
             );
             let (duv, dvw) = (m.d_new(u, v), m.d_new(v, w));
             let (h1, h2) = (heading(m, u, v, duv), heading(m, v, w, dvw));
-            change += i64::from(h1 == JUMP || h2 == JUMP || h1 != h2);
+            delta += turn * i64::from(h1 == JUMP || h2 == JUMP || h1 != h2);
         }
-        links + turn * change
+        delta
     }
 
     /// The turns now at the cells whose turn can change under `mv` (the ends of the

@@ -129,16 +129,17 @@ impl<O: Positions> Tour<O> {
         let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
             // turns can only change at the ends of the changed links: the move cannot
             // improve unless its links alone come within the turns there now
-            let spare = if turn > 0 {
-                turn * t.turns_at_changed(m, mv)
+            let before = if turn > 0 {
+                t.turns_at_changed(m, mv)
             } else {
                 0
             };
+            let spare = turn * before;
             let ld = t.link_delta(m, mv, spare);
             if ld >= spare {
                 return None;
             }
-            let d = t.delta_from_links(m, mv, ld);
+            let d = t.delta_from_links(m, mv, ld, before, 0);
             (d < 0).then_some(d)
         };
         // 2-opt: new link (a, c)

@@ -272,7 +272,18 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             let d = t.delta(&mut m, mv);
             // the same from the exact link change and the turns at the changed cells
             let links = t.link_delta(&mut m, mv, i64::MAX);
-            assert_eq!(t.delta_from_links(&mut m, mv, links), d, "{mv:?}");
+            let turns = t.turns_at_changed(&mut m, mv);
+            assert_eq!(
+                t.delta_from_links(&mut m, mv, links, turns, i64::MAX),
+                d,
+                "{mv:?}"
+            );
+            // below a bound: exact, or at least the bound
+            let cut = t.delta_from_links(&mut m, mv, links, turns, 0);
+            assert!(
+                cut == d || (cut >= 0 && cut <= d),
+                "{mv:?}: {cut} against {d}"
+            );
             t.apply_tracked(&mut m, mv);
             let after = objective(&mut m, &t.seq.to_vec(), 10);
             assert_eq!(after - before, d, "closed {closed}: {mv:?}");
