@@ -263,6 +263,26 @@ impl<O: Positions> Tour<O> {
         screen
     }
 
+    /// [`Tour::chain_screen`] for [`Move::Reverse`] `(p, q)`: the first floor of its
+    /// link change (the new links `(p - 1, q)` and `(p, q + 1)` by table distances or
+    /// lower bounds) less the turn cost of the turns at the four cells whose links
+    /// change. At 0 or above the move cannot improve the objective.
+    pub(super) fn reverse_screen(&self, m: &mut Metric<'_>, p: usize, q: usize) -> i64 {
+        let at = |j: usize| self.seq.get(j);
+        let mut screen = m.table_or_lower(at(p - 1), at(q)).0 as i64 - m.d(at(p - 1), at(p)) as i64;
+        if q + 1 < self.n() {
+            screen += m.table_or_lower(at(p), at(q + 1)).0 as i64 - m.d(at(q), at(q + 1)) as i64;
+        }
+        if self.params.turn > 0 {
+            let turns = [p - 1, p, q, q + 1]
+                .iter()
+                .filter(|&&j| self.turns_at(m, j))
+                .count();
+            screen -= self.params.turn as i64 * turns as i64;
+        }
+        screen
+    }
+
     /// `objective after - objective before` for a move.
     pub(super) fn delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
         let n = self.n();

@@ -150,11 +150,19 @@ impl<O: Positions> Tour<O> {
             let Some(j) = self.pos(c) else { continue };
             if j > i + 1 && j <= last && j - i <= w {
                 let mv = Move::Reverse(i + 1, j);
+                let (p, q) = (i + 1, j);
+                if self.reverse_screen(m, p, q) >= 0 {
+                    continue;
+                }
                 if let Some(d) = try_move(self, m, mv) {
                     return Some((mv, d));
                 }
             } else if j < i && i - j <= w {
                 let mv = Move::Reverse(j + 1, i);
+                let (p, q) = (j + 1, i);
+                if self.reverse_screen(m, p, q) >= 0 {
+                    continue;
+                }
                 if let Some(d) = try_move(self, m, mv) {
                     return Some((mv, d));
                 }
@@ -168,11 +176,19 @@ impl<O: Positions> Tour<O> {
             let Some(j) = self.pos(c) else { continue };
             if j > i + 2 && j <= last + 1 && j - i <= w {
                 let mv = Move::Reverse(i + 1, j - 1);
+                let (p, q) = (i + 1, j - 1);
+                if self.reverse_screen(m, p, q) >= 0 {
+                    continue;
+                }
                 if let Some(d) = try_move(self, m, mv) {
                     return Some((mv, d));
                 }
             } else if j < i && j >= 1 && i - j <= w {
                 let mv = Move::Reverse(j, i);
+                let (p, q) = (j, i);
+                if self.reverse_screen(m, p, q) >= 0 {
+                    continue;
+                }
                 if let Some(d) = try_move(self, m, mv) {
                     return Some((mv, d));
                 }
@@ -294,6 +310,10 @@ impl<O: Positions> Tour<O> {
                         let e = s + len - 1;
                         if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
                             let mv = Move::Chain { s, len, k: i, rev };
+                            let removal = self.removal_part(m, s, e);
+                            if self.chain_screen(m, removal, e, mv) >= 0 {
+                                continue;
+                            }
                             if let Some(d) = try_move(self, m, mv) {
                                 return Some((mv, d));
                             }
