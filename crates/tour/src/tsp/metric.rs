@@ -294,7 +294,7 @@ impl<'b> Metric<'b> {
 
     /// The exact distance from the table (`true`) when `b` is in `a`'s box and within
     /// [`TABLE_RADIUS`], else a lower bound (`false`).
-    #[inline]
+    #[inline(always)]
     pub fn table_or_lower(&self, a: u32, b: u32) -> (u32, bool) {
         if a == b {
             return (0, true);
@@ -308,7 +308,7 @@ impl<'b> Metric<'b> {
 
     /// The table entry of `b` in `a`'s box (`u8::MAX`: farther than [`TABLE_RADIUS`]),
     /// `None` when `b` is outside the box.
-    #[inline]
+    #[inline(always)]
     fn boxed(&self, a: u32, b: u32) -> Option<u8> {
         let (ra, ca) = self.rc[a as usize];
         let (rb, cb) = self.rc[b as usize];
@@ -321,7 +321,7 @@ impl<'b> Metric<'b> {
 
     /// A lower bound on [`Metric::d`] from the cells' rows and columns alone (octile, or
     /// Manhattan when four-connected).
-    #[inline]
+    #[inline(always)]
     pub fn lower(&self, a: u32, b: u32) -> u32 {
         let (ra, ca) = self.rc[a as usize];
         let (rb, cb) = self.rc[b as usize];
