@@ -244,21 +244,32 @@ impl<O: Positions> Tour<O> {
     /// A lower bound on what [`Move::Chain`] `mv` of the chain ending at `e` can gain
     /// back from its [`Tour::removal_part`]: [`Tour::link_delta`]'s first floor (new
     /// links by their table distances or lower bounds, no search) less the turn cost of
-    /// every turn whose cell's links change. At 0 or above the move cannot improve the
-    /// objective, and needs no closer look.
+    /// every turn whose cell's links change; when the new links, counted as a straight
+    /// step each, already bring it to 0, that smaller bound. At 0 or above the move
+    /// cannot improve the objective, and needs no closer look.
     pub(super) fn chain_screen(&self, m: &mut Metric<'_>, removal: i64, e: usize, mv: Move) -> i64 {
         let Move::Chain { s, k, rev, .. } = mv else {
             return i64::MIN;
         };
         let at = |j: usize| self.seq.get(j);
         let (x, y) = if rev { (e, s) } else { (s, e) };
-        let mut screen = removal + m.table_or_lower(at(k), at(x)).0 as i64;
-        if k + 1 < self.n() {
-            screen += m.table_or_lower(at(y), at(k + 1)).0 as i64 - m.d(at(k), at(k + 1)) as i64;
-        }
+        let mut screen = removal;
         if self.params.turn > 0 {
             let turns = usize::from(self.turns_at(m, k)) + usize::from(self.turns_at(m, k + 1));
             screen -= self.params.turn as i64 * turns as i64;
+        }
+        let inside = k + 1 < self.n();
+        if inside {
+            screen -= m.d(at(k), at(k + 1)) as i64;
+        }
+        // each new link joins two cells, at least a straight step: often that settles it
+        let new = if inside { 2 } else { 1 };
+        if screen + new * STRAIGHT as i64 >= 0 {
+            return screen + new * STRAIGHT as i64;
+        }
+        screen += m.table_or_lower(at(k), at(x)).0 as i64;
+        if inside {
+            screen += m.table_or_lower(at(y), at(k + 1)).0 as i64;
         }
         screen
     }
