@@ -23,6 +23,8 @@ pub(crate) struct Metric<'b> {
     /// Exact distances to the cells of the `(2 BOX + 1)^2` box around each id (`u8::MAX`:
     /// not within [`TABLE_RADIUS`]).
     table: Vec<u8>,
+    /// The board position offset of each box index from the box's centre.
+    offset: [isize; BOX_CELLS],
     memo: HashMap<(u32, u32), u32, Fast>,
     beyond: std::collections::HashSet<(u32, u32), Fast>,
     search: Search,
@@ -237,6 +239,7 @@ impl<'b> Metric<'b> {
             list,
             rc,
             table,
+            offset,
             memo: HashMap::default(),
             beyond: std::collections::HashSet::default(),
             search: Search::new(board.free.len()),
@@ -275,18 +278,13 @@ impl<'b> Metric<'b> {
         };
         let row = &self.table[a as usize * (SIDE * SIDE) as usize..][..(SIDE * SIDE) as usize];
         let p = self.pos[a as usize] as isize;
-        let w = self.board.w as isize;
         let list = &self.list[self.start[a as usize] as usize..self.start[a as usize + 1] as usize];
         for &b in list {
             let d = row[b as usize] as u32;
             if d > radius {
                 break;
             }
-            let (dr, dc) = (
-                b as isize / SIDE as isize - BOX as isize,
-                b as isize % SIDE as isize - BOX as isize,
-            );
-            out.buf[out.len] = (self.id[(p + dr * w + dc) as usize], d);
+            out.buf[out.len] = (self.id[(p + self.offset[b as usize]) as usize], d);
             out.len += 1;
         }
         out

@@ -213,8 +213,12 @@ impl<O: Positions> Tour<O> {
                 }
                 // next to a unit-step neighbour c of the end it is put beside: c before
                 // that end (the chain after c) or after it (the chain before c)
-                let (ax, ay) = (m.adjacent(x), m.adjacent(y));
-                let ends = [(ax.items(), true), (ay.items(), false)];
+                let ax = m.adjacent(x);
+                let ay = if len == 1 { None } else { Some(m.adjacent(y)) };
+                let ends = [
+                    (ax.items(), true),
+                    (ay.as_ref().map_or(&[][..], |a| a.items()), false),
+                ];
                 let removal = self.removal_part(m, s, e);
                 for &(near, at_x) in &ends[..if len == 1 { 1 } else { 2 }] {
                     for &(c, _) in near {
