@@ -430,25 +430,6 @@ impl<O: Positions> Tour<O> {
     }
 }
 
-/// Collects a few cells into a stack buffer.
-#[derive(Default)]
-struct Run {
-    buf: [u32; 16],
-    len: usize,
-}
-
-impl Run {
-    fn push(&mut self, c: u32) {
-        if self.len < self.buf.len() {
-            self.buf[self.len] = c;
-            self.len += 1;
-        }
-    }
-    fn cells(&self) -> &[u32] {
-        &self.buf[..self.len]
-    }
-}
-
 /// Move the chain `s..s+len` of `seq` to after position `k` (reversed if `rev`); returns
 /// the range of positions that changed.
 fn apply_chain(seq: &mut [u32], s: usize, len: usize, k: usize, rev: bool) -> (usize, usize) {
@@ -473,9 +454,6 @@ const MAX_RUN: usize = 48;
 
 /// Most runs a run kick moves together (one to this many, at random).
 const BLOCK_RUNS: usize = 3;
-
-/// Chains longer than this (moved by run kicks only) get [`Tour::delta_long`].
-const LONG_CHAIN: usize = 10;
 
 /// The objective of an order (length in step-cost units plus `turn` per turn).
 pub(crate) fn objective(m: &mut Metric<'_>, seq: &[u32], turn: u32) -> i64 {

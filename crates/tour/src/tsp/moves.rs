@@ -3,7 +3,7 @@
 //! list of wasteful links.
 
 use super::order::Positions;
-use super::{JUMP, LONG_CHAIN, Metric, Move, Run, Tour, apply_chain, heading, local};
+use super::{JUMP, Metric, Move, Tour, heading};
 use crate::board::STRAIGHT;
 
 impl<O: Positions> Tour<O> {
@@ -147,25 +147,6 @@ impl<O: Positions> Tour<O> {
         touched
     }
 
-    /// The cells at positions `lo..=hi` (clipped) of the order as it would be after
-    /// `mv`, without applying it.
-    pub(super) fn after(&self, mv: Move, lo: usize, hi: usize) -> Run {
-        let mut r = Run::default();
-        let n = self.n();
-        for k in lo..=hi.min(n - 1) {
-            r.push(self.seq.get(source_position(mv, k)));
-        }
-        r
-    }
-
-    pub(super) fn before(&self, lo: usize, hi: usize) -> Run {
-        let mut r = Run::default();
-        for k in lo..=hi.min(self.n() - 1) {
-            r.push(self.seq.get(k));
-        }
-        r
-    }
-
     /// The change of the summed link lengths alone (turns ignored) for a move; at or
     /// above `bound`, possibly only a lower bound on it.
     pub(super) fn link_delta(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
@@ -294,56 +275,30 @@ impl<O: Positions> Tour<O> {
         screen
     }
 
-    /// `objective after - objective before` for a move.
+    /// `objective after - objective before` for a move: its change of the link lengths
+    /// and the turn cost of the turns at the cells whose links change.
     pub(super) fn delta(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
-        let n = self.n();
-        let turn = self.params.turn;
-        let eval = |m: &mut Metric<'_>, lo: usize, hi: usize| -> i64 {
-            let before = self.before(lo, hi);
-            let after = self.after(mv, lo, hi);
-            local(m, after.cells(), turn, true) - local(m, before.cells(), turn, false)
+        self.delta_below(m, mv, i64::MAX)
+    }
+
+    /// [`Tour::delta`] when it is below `bound`; at or above it, possibly only a lower
+    /// bound on it (the link change and the turns after the move are looked at only until
+    /// they settle that).
+    pub(super) fn delta_below(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
+        let turn = self.params.turn as i64;
+        let before = if turn > 0 {
+            self.turns_at_changed(m, mv)
+        } else {
+            0
         };
-        match mv {
-            Move::Reverse(p, q) => {
-                if q <= p + 3 || q - p + 5 <= 16 {
-                    eval(m, p.saturating_sub(2), (q + 2).min(n - 1))
-                } else {
-                    eval(m, p.saturating_sub(2), p + 1) + eval(m, q - 1, (q + 2).min(n - 1))
-                }
-            }
-            Move::Chain { len, .. } if len > LONG_CHAIN => self.delta_long(m, mv),
-            Move::Chain { s, len, k, rev } => {
-                let e = s + len - 1;
-                let lo = s.min(k + 1).saturating_sub(2);
-                let hi = (e.max(k + 1) + 2).min(n - 1);
-                if hi - lo < 16 {
-                    return eval(m, lo, hi);
-                }
-                // far apart: the removal and the insertion separately
-                let mut rb = Run::default();
-                let mut ra = Run::default();
-                for j in s.saturating_sub(2)..=(e + 2).min(n - 1) {
-                    rb.push(self.seq.get(j));
-                    if j < s || j > e {
-                        ra.push(self.seq.get(j));
-                    }
-                }
-                let mut ib = Run::default();
-                let mut ia = Run::default();
-                for j in k.saturating_sub(1)..=(k + 2).min(n - 1) {
-                    ib.push(self.seq.get(j));
-                    ia.push(self.seq.get(j));
-                    if j == k {
-                        for o in 0..len {
-                            ia.push(self.seq.get(if rev { e - o } else { s + o }));
-                        }
-                    }
-                }
-                local(m, ra.cells(), turn, true) - local(m, rb.cells(), turn, false)
-                    + local(m, ia.cells(), turn, true)
-                    - local(m, ib.cells(), turn, false)
-            }
+        // turns can only change at the ends of the changed links: the move cannot come
+        // below the bound unless its links alone come within the turns there now
+        let spare = bound.saturating_add(turn * before);
+        let links = self.link_delta(m, mv, spare);
+        if links >= spare {
+            return links - turn * before;
         }
+        self.delta_from_links(m, mv, links, before, bound)
     }
 
     /// [`Tour::delta`] from the move's exact change of the link lengths `links`
@@ -427,49 +382,6 @@ impl<O: Positions> Tour<O> {
             }
         }
         count
-    }
-
-    /// [`Tour::delta`] for a chain longer than [`LONG_CHAIN`] (kicks only): the removal
-    /// and the insertion as three windows of four cells when they are apart, else the
-    /// whole stretch between them.
-    pub(super) fn delta_long(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
-        let Move::Chain { s, len, k, rev } = mv else {
-            return 0;
-        };
-        let n = self.n();
-        let turn = self.params.turn;
-        let e = s + len - 1;
-        let at = |j: isize| -> Option<u32> {
-            (j >= 0 && (j as usize) < n).then(|| self.seq.get(j as usize))
-        };
-        let run = |js: &[isize]| -> Vec<u32> { js.iter().filter_map(|&j| at(j)).collect() };
-        let (si, ei, ki) = (s as isize, e as isize, k as isize);
-        let apart = ki >= ei + 4 || ki + 5 <= si;
-        if apart {
-            // only the links at s-1, e, k and the turns at s-1, s, e, e+1, k, k+1 change
-            // (into links at s-1, k, the chain's far end, and turns at s-1, e+1, k, the
-            // chain's two ends, k+1): each window of four holds one changed link with the
-            // turns at its ends, and the chain's inner links and turns stay (a reversal
-            // keeps every turn, since a turn is a change of heading either way round)
-            let (x0, x1, y1, y0) = if rev {
-                (ei, ei - 1, si + 1, si)
-            } else {
-                (si, si + 1, ei - 1, ei)
-            };
-            let before = local(m, &run(&[si - 2, si - 1, si, si + 1]), turn, false)
-                + local(m, &run(&[ei - 1, ei, ei + 1, ei + 2]), turn, false)
-                + local(m, &run(&[ki - 1, ki, ki + 1, ki + 2]), turn, false);
-            let after = local(m, &run(&[si - 2, si - 1, ei + 1, ei + 2]), turn, true)
-                + local(m, &run(&[ki - 1, ki, x0, x1]), turn, true)
-                + local(m, &run(&[y1, y0, ki + 1, ki + 2]), turn, true);
-            return after - before;
-        }
-        let lo = s.min(k + 1).saturating_sub(2);
-        let hi = (e.max(k + 1) + 2).min(n - 1);
-        let before = self.seq.read(lo, hi);
-        let mut moved = before.clone();
-        apply_chain(&mut moved, s - lo, len, k - lo, rev);
-        local(m, &moved, turn, true) - local(m, &before, turn, false)
     }
 
     /// Apply a move; returns the cells whose links changed.

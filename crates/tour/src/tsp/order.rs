@@ -37,10 +37,6 @@ pub(super) trait Positions {
     fn shift(&mut self, s: usize, len: usize, k: usize, rev: bool);
     /// The cells in order.
     fn to_vec(&self) -> Vec<u32>;
-    /// The cells at positions `lo..=hi`.
-    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
-        (lo..=hi).map(|k| self.get(k)).collect()
-    }
 }
 
 /// The order as an array, with the position of every cell.
@@ -99,10 +95,6 @@ impl Positions for Flat {
 
     fn to_vec(&self) -> Vec<u32> {
         self.seq.clone()
-    }
-
-    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
-        self.seq[lo..=hi].to_vec()
     }
 }
 
@@ -436,10 +428,6 @@ impl Positions for Blocked {
 
     fn to_vec(&self) -> Vec<u32> {
         Blocked::to_vec(self)
-    }
-
-    fn read(&self, lo: usize, hi: usize) -> Vec<u32> {
-        Blocked::read(self, lo, hi)
     }
 }
 

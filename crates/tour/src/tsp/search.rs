@@ -77,7 +77,7 @@ impl<O: Positions> Tour<O> {
                     }
                     for rev in [false, true] {
                         let mv = Move::Chain { s, len, k, rev };
-                        let d = self.delta(m, mv);
+                        let d = self.delta_below(m, mv, best.map_or(i64::MAX, |(b, _)| b));
                         if best.is_none_or(|(b, _)| d < b) {
                             best = Some((d, mv));
                         }
@@ -127,19 +127,7 @@ impl<O: Positions> Tour<O> {
         let (na, nb) = (na.items(), nb.items());
         let turn = self.params.turn as i64;
         let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
-            // turns can only change at the ends of the changed links: the move cannot
-            // improve unless its links alone come within the turns there now
-            let before = if turn > 0 {
-                t.turns_at_changed(m, mv)
-            } else {
-                0
-            };
-            let spare = turn * before;
-            let ld = t.link_delta(m, mv, spare);
-            if ld >= spare {
-                return None;
-            }
-            let d = t.delta_from_links(m, mv, ld, before, 0);
+            let d = t.delta_below(m, mv, 0);
             (d < 0).then_some(d)
         };
         // 2-opt: new link (a, c)

@@ -251,7 +251,7 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             } else {
                 // short chains (the descent's) and long ones (the run kicks')
                 let len = if r(40) % 3 == 0 {
-                    LONG_CHAIN + 1 + r(8) % 12
+                    11 + r(8) % 12
                 } else {
                     1 + r(8) % 3
                 };
