@@ -202,24 +202,43 @@ impl<O: Positions> Tour<O> {
     }
 
     /// What taking the chain at positions `s..=e` out adds to [`Tour::chain_screen`],
-    /// the same wherever it goes: the lower bound of the new link `(s - 1, e + 1)` less
-    /// the two links it replaces, less the turn cost of the turns now at their ends.
+    /// the same wherever it goes: [`Tour::removal_links`] less the turn cost of the turns
+    /// now at the ends of the links it replaces.
     pub(super) fn removal_part(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
+        let links = self.removal_links(m, s, e);
+        self.less_removal_turns(m, s, e, links)
+    }
+
+    /// The lower bound of the new link `(s - 1, e + 1)` less the two links it replaces
+    /// when the chain at positions `s..=e` is taken out.
+    pub(super) fn removal_links(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
         let at = |j: usize| self.seq.get(j);
         let mut part = -(m.d(at(s - 1), at(s)) as i64);
         if e + 1 < self.n() {
             part += m.table_or_lower(at(s - 1), at(e + 1)).0 as i64 - m.d(at(e), at(e + 1)) as i64;
         }
-        if self.params.turn > 0 {
-            let ends: &[usize] = if e == s {
-                &[s - 1, s, s + 1]
-            } else {
-                &[s - 1, s, e, e + 1]
-            };
-            let turns = ends.iter().filter(|&&j| self.turns_at(m, j)).count();
-            part -= self.params.turn as i64 * turns as i64;
-        }
         part
+    }
+
+    /// `links` less the turn cost of the turns now at the ends of the links that taking
+    /// the chain at positions `s..=e` out replaces.
+    pub(super) fn less_removal_turns(
+        &self,
+        m: &mut Metric<'_>,
+        s: usize,
+        e: usize,
+        links: i64,
+    ) -> i64 {
+        if self.params.turn == 0 {
+            return links;
+        }
+        let ends: &[usize] = if e == s {
+            &[s - 1, s, s + 1]
+        } else {
+            &[s - 1, s, e, e + 1]
+        };
+        let turns = ends.iter().filter(|&&j| self.turns_at(m, j)).count();
+        links - self.params.turn as i64 * turns as i64
     }
 
     /// A lower bound on what [`Move::Chain`] `mv` of the chain ending at `e` can gain

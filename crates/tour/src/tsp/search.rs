@@ -88,25 +88,6 @@ impl<O: Positions> Tour<O> {
         best.map(|(_, mv)| mv)
     }
 
-    /// A lower bound on the change of the link lengths from any move of the chain at
-    /// positions `s..=e` (`s >= 1`): taking it out replaces the links `(s - 1, s)` and
-    /// `(e, e + 1)` by `(s - 1, e + 1)`, and putting it between `k` and `k + 1` adds
-    /// `d(k, x) + d(y, k + 1) - d(k, k + 1)` for its ends `x`, `y` (either way round),
-    /// which the triangle inequality bounds below by `-d(x, y)`, at least minus the sum
-    /// of the chain's own links.
-    fn removal_floor(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
-        let n = self.n();
-        let at = |j: usize| self.seq.get(j);
-        let mut floor = -(m.d(at(s - 1), at(s)) as i64);
-        if e + 1 < n {
-            floor += m.table_or_lower(at(s - 1), at(e + 1)).0 as i64 - m.d(at(e), at(e + 1)) as i64;
-        }
-        for j in s..e {
-            floor -= m.d(at(j), at(j + 1)) as i64;
-        }
-        floor
-    }
-
     /// Whether the chain at positions `s..=e` may be put after position `k`: outside the
     /// chain and its gap, before the fixed end, within the window.
     fn insertable(&self, s: usize, e: usize, k: usize) -> bool {
@@ -194,7 +175,15 @@ impl<O: Positions> Tour<O> {
                     continue;
                 }
                 let (x, y) = (self.seq.get(s), self.seq.get(e));
-                if self.removal_floor(m, s, e) >= 6 * turn {
+                // a lower bound on the link change of any move of the chain: putting it
+                // between k and k + 1 adds d(k, x) + d(y, k + 1) - d(k, k + 1) for its
+                // ends x, y (either way round), at least -d(x, y) by the triangle
+                // inequality, so at least minus the chain's own links
+                let links = self.removal_links(m, s, e);
+                let inner: i64 = (s..e)
+                    .map(|j| m.d(self.seq.get(j), self.seq.get(j + 1)) as i64)
+                    .sum();
+                if links - inner >= 6 * turn {
                     // no insertion can make up for taking the chain out, even with the
                     // turns at the six cells a move changes
                     continue;
@@ -207,7 +196,7 @@ impl<O: Positions> Tour<O> {
                     (ax.items(), true),
                     (ay.as_ref().map_or(&[][..], |a| a.items()), false),
                 ];
-                let removal = self.removal_part(m, s, e);
+                let removal = self.less_removal_turns(m, s, e, links);
                 for &(near, at_x) in &ends[..if len == 1 { 1 } else { 2 }] {
                     for &(c, _) in near {
                         let Some(j) = self.pos(c) else { continue };
