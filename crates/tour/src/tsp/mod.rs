@@ -12,8 +12,9 @@
 //!
 //! The objective is `length + turn * turns`, where a turn is a change of heading at a
 //! cell between its incoming and outgoing link (a link longer than one step counts as a
-//! turn at both ends). Moves are judged by recomputing the objective over the few
-//! cells around the links they change, so any objective of that local form works.
+//! turn at both ends). Moves are judged by the change of the links they replace and of
+//! the turns at those links' ends (every other turn stays), each candidate first
+//! screened by lower bounds of both, so any objective of that local form works.
 //!
 //! Every improving move must remove a *wasteful* link (anything longer than one
 //! straight step), so the search runs from a work list of wasteful links and tries only
