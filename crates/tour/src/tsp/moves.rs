@@ -305,8 +305,9 @@ impl<O: Positions> Tour<O> {
     /// they settle that).
     pub(super) fn delta_below(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
         let turn = self.params.turn as i64;
+        let at = changed_positions(mv);
         let before = if turn > 0 {
-            self.turns_at_changed(m, mv)
+            self.turns_among(m, &at)
         } else {
             0
         };
@@ -314,51 +315,18 @@ impl<O: Positions> Tour<O> {
         // below the bound unless its links alone come within the turns there now
         let spare = bound.saturating_add(turn * before);
         let links = self.link_delta(m, mv, spare);
-        if links >= spare {
+        if links >= spare || turn == 0 {
             return links - turn * before;
         }
-        self.delta_from_links(m, mv, links, before, bound)
-    }
-
-    /// [`Tour::delta`] from the move's exact change of the link lengths `links`
-    /// ([`Tour::link_delta`] below its bound) and the turns now at the cells whose links
-    /// change, `before` ([`Tour::turns_at_changed`]): the turn cost of their turns after
-    /// the move less `before` (inside a reversed stretch or a moved chain every turn
-    /// stays). Exact below `bound`; at or above it, possibly only a lower bound on it
-    /// (the turns after are counted until they settle that).
-    pub(super) fn delta_from_links(
-        &self,
-        m: &mut Metric<'_>,
-        mv: Move,
-        links: i64,
-        before: i64,
-        bound: i64,
-    ) -> i64 {
-        let turn = self.params.turn as i64;
-        if turn == 0 {
-            return links;
-        }
+        // the turns after the move at those cells (inside a reversed stretch or a moved
+        // chain every turn stays), counted until they settle it
         let n = self.n();
-        let mut at = [usize::MAX; 6];
-        match mv {
-            Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
-            Move::Chain { s, len, k, .. } => {
-                let e = s + len - 1;
-                at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
-            }
-        }
-        at.sort_unstable();
         let mut delta = links - turn * before;
-        let mut last = usize::MAX;
-        for &j in &at {
+        for &j in at.iter().take_while(|&&j| j < n) {
             if delta >= bound {
                 // the turns after can only add
                 break;
             }
-            if j == last || j >= n {
-                continue;
-            }
-            last = j;
             // the turn at the cell's place after the move, from its new neighbours
             let a = after_position(mv, j);
             if a == 0 || a + 1 >= n {
@@ -376,31 +344,14 @@ impl<O: Positions> Tour<O> {
         delta
     }
 
-    /// The turns now at the cells whose turn can change under `mv` (the ends of the
-    /// links it replaces; inside a reversed stretch every turn stays).
-    pub(super) fn turns_at_changed(&self, m: &mut Metric<'_>, mv: Move) -> i64 {
-        let mut at = [usize::MAX; 6];
-        match mv {
-            Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
-            Move::Chain { s, len, k, .. } => {
-                let e = s + len - 1;
-                at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
-            }
-        }
-        at.sort_unstable();
+    /// The turns now at positions `at` ([`changed_positions`]: the cells whose turn can
+    /// change under a move).
+    fn turns_among(&self, m: &mut Metric<'_>, at: &[usize; 6]) -> i64 {
         let n = self.n();
-        let mut count = 0;
-        let mut last = usize::MAX;
-        for &j in &at {
-            if j == last || j == 0 || j >= n - 1 {
-                continue;
-            }
-            last = j;
-            if self.turns_at(m, j) {
-                count += 1;
-            }
-        }
-        count
+        at.iter()
+            .take_while(|&&j| j < n)
+            .filter(|&&j| self.turns_at(m, j))
+            .count() as i64
     }
 
     /// Apply a move; returns the cells whose links changed.
@@ -489,4 +440,27 @@ fn after_position(mv: Move, j: usize) -> usize {
             }
         }
     }
+}
+
+/// The positions whose turn can change under `mv` (the ends of the links it replaces),
+/// each once, in order, then `usize::MAX`.
+fn changed_positions(mv: Move) -> [usize; 6] {
+    let mut at = [usize::MAX; 6];
+    match mv {
+        Move::Reverse(p, q) => at[..4].copy_from_slice(&[p - 1, p, q, q + 1]),
+        Move::Chain { s, len, k, .. } => {
+            let e = s + len - 1;
+            at.copy_from_slice(&[s - 1, s, e, e + 1, k, k + 1]);
+        }
+    }
+    at.sort_unstable();
+    let mut once = [usize::MAX; 6];
+    let mut k = 0;
+    for j in at {
+        if k == 0 || once[k - 1] != j {
+            once[k] = j;
+            k += 1;
+        }
+    }
+    once
 }

@@ -107,9 +107,22 @@ impl<O: Positions> Tour<O> {
         let nb = m.neighbours(b);
         let (na, nb) = (na.items(), nb.items());
         let turn = self.params.turn as i64;
-        let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<i64> {
+        let try_move = |t: &Self, m: &mut Metric<'_>, mv: Move| -> Option<(Move, i64)> {
             let d = t.delta_below(m, mv, 0);
-            (d < 0).then_some(d)
+            (d < 0).then_some((mv, d))
+        };
+        // each candidate screened first by lower bounds of its change
+        let try_reverse = |t: &Self, m: &mut Metric<'_>, p: usize, q: usize| {
+            if t.reverse_screen(m, p, q) >= 0 {
+                return None;
+            }
+            try_move(t, m, Move::Reverse(p, q))
+        };
+        let try_chain = |t: &Self, m: &mut Metric<'_>, removal: i64, e: usize, mv: Move| {
+            if t.chain_screen(m, removal, e, mv) >= 0 {
+                return None;
+            }
+            try_move(t, m, mv)
         };
         // 2-opt: new link (a, c)
         for &(c, dac) in na {
@@ -117,24 +130,17 @@ impl<O: Positions> Tour<O> {
                 break;
             }
             let Some(j) = self.pos(c) else { continue };
-            if j > i + 1 && j <= last && j - i <= w {
-                let mv = Move::Reverse(i + 1, j);
-                let (p, q) = (i + 1, j);
-                if self.reverse_screen(m, p, q) >= 0 {
-                    continue;
-                }
-                if let Some(d) = try_move(self, m, mv) {
-                    return Some((mv, d));
-                }
+            let stretch = if j > i + 1 && j <= last && j - i <= w {
+                Some((i + 1, j))
             } else if j < i && i - j <= w {
-                let mv = Move::Reverse(j + 1, i);
-                let (p, q) = (j + 1, i);
-                if self.reverse_screen(m, p, q) >= 0 {
-                    continue;
-                }
-                if let Some(d) = try_move(self, m, mv) {
-                    return Some((mv, d));
-                }
+                Some((j + 1, i))
+            } else {
+                None
+            };
+            if let Some((p, q)) = stretch
+                && let Some(found) = try_reverse(self, m, p, q)
+            {
+                return Some(found);
             }
         }
         // 2-opt: new link (c, b)
@@ -143,24 +149,17 @@ impl<O: Positions> Tour<O> {
                 break;
             }
             let Some(j) = self.pos(c) else { continue };
-            if j > i + 2 && j <= last + 1 && j - i <= w {
-                let mv = Move::Reverse(i + 1, j - 1);
-                let (p, q) = (i + 1, j - 1);
-                if self.reverse_screen(m, p, q) >= 0 {
-                    continue;
-                }
-                if let Some(d) = try_move(self, m, mv) {
-                    return Some((mv, d));
-                }
+            let stretch = if j > i + 2 && j <= last + 1 && j - i <= w {
+                Some((i + 1, j - 1))
             } else if j < i && j >= 1 && i - j <= w {
-                let mv = Move::Reverse(j, i);
-                let (p, q) = (j, i);
-                if self.reverse_screen(m, p, q) >= 0 {
-                    continue;
-                }
-                if let Some(d) = try_move(self, m, mv) {
-                    return Some((mv, d));
-                }
+                Some((j, i))
+            } else {
+                None
+            };
+            if let Some((p, q)) = stretch
+                && let Some(found) = try_reverse(self, m, p, q)
+            {
+                return Some(found);
             }
         }
         // Or-opt: a chain next to the link moved next to a neighbour of its ends
@@ -205,11 +204,8 @@ impl<O: Positions> Tour<O> {
                                 continue;
                             }
                             let mv = Move::Chain { s, len, k, rev };
-                            if self.chain_screen(m, removal, e, mv) >= 0 {
-                                continue;
-                            }
-                            if let Some(d) = try_move(self, m, mv) {
-                                return Some((mv, d));
+                            if let Some(found) = try_chain(self, m, removal, e, mv) {
+                                return Some(found);
                             }
                         }
                     }
@@ -252,11 +248,8 @@ impl<O: Positions> Tour<O> {
                                     continue;
                                 }
                                 let mv = Move::Chain { s, len, k, rev };
-                                if self.chain_screen(m, removal, t, mv) >= 0 {
-                                    continue;
-                                }
-                                if let Some(d) = try_move(self, m, mv) {
-                                    return Some((mv, d));
+                                if let Some(found) = try_chain(self, m, removal, t, mv) {
+                                    return Some(found);
                                 }
                             }
                         }
@@ -292,11 +285,8 @@ impl<O: Positions> Tour<O> {
                         if s >= 1 && e <= last && (e < i || s > i + 1) && i.abs_diff(s) <= w {
                             let mv = Move::Chain { s, len, k: i, rev };
                             let removal = self.removal_part(m, s, e);
-                            if self.chain_screen(m, removal, e, mv) >= 0 {
-                                continue;
-                            }
-                            if let Some(d) = try_move(self, m, mv) {
-                                return Some((mv, d));
+                            if let Some(found) = try_chain(self, m, removal, e, mv) {
+                                return Some(found);
                             }
                         }
                     }

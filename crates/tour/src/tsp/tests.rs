@@ -206,8 +206,9 @@ fn stay_below_keeps_the_goal_while_it_shortens() {
     }
 }
 
-/// The moves' deltas are exact (both ways of computing them) and every move undoes, on
-/// an array and on two-level lists (blocks of three cells, and one block).
+/// The moves' deltas are exact (below a bound, exact or at least the bound) and every
+/// move undoes, on an array and on two-level lists (blocks of three cells, and one
+/// block).
 #[test]
 fn delta_matches_full_recount() {
     delta_matches_full_recount_on(order::Flat::new);
@@ -270,16 +271,8 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             let before = objective(&mut m, &t.seq.to_vec(), 10);
             let original = t.seq.to_vec();
             let d = t.delta(&mut m, mv);
-            // the same from the exact link change and the turns at the changed cells
-            let links = t.link_delta(&mut m, mv, i64::MAX);
-            let turns = t.turns_at_changed(&mut m, mv);
-            assert_eq!(
-                t.delta_from_links(&mut m, mv, links, turns, i64::MAX),
-                d,
-                "{mv:?}"
-            );
-            // below a bound: exact, or at least the bound
-            let cut = t.delta_from_links(&mut m, mv, links, turns, 0);
+            // below a bound: exact, or a lower bound at least the bound
+            let cut = t.delta_below(&mut m, mv, 0);
             assert!(
                 cut == d || (cut >= 0 && cut <= d),
                 "{mv:?}: {cut} against {d}"
