@@ -334,6 +334,115 @@ impl Search {
 }
 
 impl Board {
+    /// Whether legal steps lead from `from` to `to` at the cost of [`Board::octile`]:
+    /// steps that each bring the walk nearer in both rows and columns (or in the one that
+    /// differs), found by sweeping the bounding rectangle row by row (row by column on
+    /// the wider axis) with the reachable offsets as a bit set. Rectangles of more than
+    /// `cells` cells, or wider than 64 on the minor axis, are not looked at (`false`).
+    /// A search from `from` settles only cells of that rectangle when this is `true`,
+    /// so then its answer is this cost.
+    pub fn octile_path(&self, from: usize, to: usize, cells: usize) -> bool {
+        let w = self.w as isize;
+        let (fr, fc) = ((from / self.w) as isize, (from % self.w) as isize);
+        let (tr, tc) = ((to / self.w) as isize, (to % self.w) as isize);
+        let (dr, dc) = (tr - fr, tc - fc);
+        let (rows, cols) = (dr.unsigned_abs(), dc.unsigned_abs());
+        if (rows + 1).saturating_mul(cols + 1) > cells {
+            return false;
+        }
+        let (sr, sc) = (dr.signum(), dc.signum());
+        // the step along each axis toward `to`, as a direction and an offset
+        let row_dir = if sr < 0 { 0 } else { 2 };
+        let col_dir = if sc < 0 { 3 } else { 1 };
+        if self.ndirs == 4 {
+            return self.manhattan_path(from, (rows, sr * w, row_dir), (cols, sc, col_dir));
+        }
+        // the major axis is the longer one: every step advances it, a diagonal one the
+        // minor axis too
+        let diag_dir = match (sr, sc) {
+            (-1, 1) => 4,
+            (1, 1) => 5,
+            (1, -1) => 6,
+            _ => 7,
+        };
+        let ((major, major_off, major_dir), (minor, minor_off)) = if rows >= cols {
+            ((rows, sr * w, row_dir), (cols, sc))
+        } else {
+            ((cols, sc, col_dir), (rows, sr * w))
+        };
+        if minor >= 64 {
+            return false;
+        }
+        // bit m: the cell `m` minor steps over on the current major line is reachable
+        let mut reach = 1u64;
+        for t in 0..major {
+            let line = from as isize + t as isize * major_off;
+            let mut next = 0u64;
+            let mut bits = reach;
+            while bits != 0 {
+                let m = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let moves = self.moves[(line + m as isize * minor_off) as usize];
+                next |= u64::from(moves >> major_dir & 1) << m;
+                if m < minor {
+                    next |= u64::from(moves >> diag_dir & 1) << (m + 1);
+                }
+            }
+            // offsets from which the minor axis can still be closed in the steps left
+            let left = major - t - 1;
+            if minor > left {
+                next &= !0u64 << (minor - left);
+            }
+            if next == 0 {
+                return false;
+            }
+            reach = next;
+        }
+        reach >> minor & 1 != 0
+    }
+
+    /// [`Board::octile_path`] for four-connected boards: a staircase of steps along the
+    /// rows `(count, offset, direction)` and columns toward the goal.
+    fn manhattan_path(
+        &self,
+        from: usize,
+        (rows, row_off, row_dir): (usize, isize, usize),
+        (cols, col_off, col_dir): (usize, isize, usize),
+    ) -> bool {
+        if cols >= 64 {
+            return false;
+        }
+        let mut reach = 1u64;
+        for t in 0..=rows {
+            let line = from as isize + t as isize * row_off;
+            // along the row: each reachable cell passes it on to the next while it can
+            for m in 0..cols {
+                if reach >> m & 1 != 0
+                    && self.moves[(line + m as isize * col_off) as usize] >> col_dir & 1 != 0
+                {
+                    reach |= 1 << (m + 1);
+                }
+            }
+            if t == rows {
+                break;
+            }
+            // down to the next row
+            let mut next = 0u64;
+            let mut bits = reach;
+            while bits != 0 {
+                let m = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let moves = self.moves[(line + m as isize * col_off) as usize];
+                next |= u64::from(moves >> row_dir & 1) << m;
+            }
+            if next == 0 {
+                return false;
+            }
+            reach = next;
+        }
+        reach >> cols & 1 != 0
+    }
+
     /// Octile estimate between two positions in step-cost units (admissible).
     #[inline]
     pub fn octile(&self, a: usize, b: usize) -> u32 {
@@ -421,5 +530,53 @@ impl Search {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use boustro_grid::components::reachable;
+
+    /// `octile_path` says yes exactly when the search finds the lower bound, on random
+    /// maps of both connectivities, for every pair of cells up to 6 rows and columns
+    /// apart; and never looks at rectangles over its cell limit.
+    #[test]
+    fn octile_path_is_true_exactly_when_the_shortest_walk_costs_the_lower_bound() {
+        for (conn, density) in [
+            (Connectivity::Eight, 0.2),
+            (Connectivity::Eight, 0.35),
+            (Connectivity::Four, 0.2),
+        ] {
+            let grid = boustro::generate::random(20, 24, density, 5);
+            let start = boustro::generate::start_in_largest_component(&grid).unwrap();
+            let reach = reachable(&grid, start);
+            let board = Board::new(&grid, &reach, conn);
+            let mut search = Search::new(board.free.len());
+            let cells: Vec<usize> = (0..board.free.len()).filter(|&p| board.free[p]).collect();
+            let (mut yes, mut no) = (0, 0);
+            for &a in &cells {
+                for &b in &cells {
+                    let (da, db) = (board.cell(a), board.cell(b));
+                    if da.row.abs_diff(db.row) > 6 || da.col.abs_diff(db.col) > 6 {
+                        continue;
+                    }
+                    let d = search.astar(&board, a, b, usize::MAX, false).unwrap().0;
+                    let lower = d == board.octile(a, b);
+                    assert_eq!(board.octile_path(a, b, 49), lower, "{conn:?} {da:?} {db:?}");
+                    if lower {
+                        yes += 1;
+                    } else {
+                        no += 1;
+                    }
+                    let rect = (da.row.abs_diff(db.row) + 1) * (da.col.abs_diff(db.col) + 1);
+                    if rect > 4 {
+                        assert!(!board.octile_path(a, b, 4));
+                    }
+                }
+            }
+            // both answers occur often
+            assert!(yes > 1000 && no > 1000, "{conn:?} {yes} {no}");
+        }
     }
 }

@@ -369,8 +369,18 @@ impl<'b> Metric<'b> {
             return FAR;
         }
         let (pa, pb) = (self.pos_of(a), self.pos_of(b));
-        match self.search.astar(self.board, pa, pb, limit, false) {
-            Some((d, _)) => {
+        // most far links on open maps are as long as their lower bound; a search would
+        // settle no more cells than that rectangle holds, so within the limit it gives
+        // the same answer
+        let found = if self.board.octile_path(pa, pb, limit) {
+            Some(self.board.octile(pa, pb))
+        } else {
+            self.search
+                .astar(self.board, pa, pb, limit, false)
+                .map(|(d, _)| d)
+        };
+        match found {
+            Some(d) => {
                 self.memo.insert(key, d);
                 d
             }

@@ -21,8 +21,9 @@
 //! new links to cells in the neighbour lists (cells within a small geodesic radius,
 //! with their exact distances). The order is a two-level list (`order`), so a long
 //! reversal costs about the square root of the order's length; reversals and shifts
-//! may be limited to a window of positions. Distances beyond the radius
-//! come from a bounded A* and are memoised; everything is deterministic (the memo is
+//! may be limited to a window of positions. Distances beyond the radius are the
+//! lower bound where a walk that long exists (`Board::octile_path`), else from a
+//! bounded A*, and are memoised; everything is deterministic (the memo is
 //! only looked up, never iterated).
 
 use crate::board::{DIAGONAL, STRAIGHT};

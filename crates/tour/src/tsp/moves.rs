@@ -211,6 +211,7 @@ impl<O: Positions> Tour<O> {
 
     /// The lower bound of the new link `(s - 1, e + 1)` less the two links it replaces
     /// when the chain at positions `s..=e` is taken out.
+    #[inline(always)]
     pub(super) fn removal_links(&self, m: &mut Metric<'_>, s: usize, e: usize) -> i64 {
         let at = |j: usize| self.seq.get(j);
         let mut part = -(m.d(at(s - 1), at(s)) as i64);
@@ -247,6 +248,7 @@ impl<O: Positions> Tour<O> {
     /// every turn whose cell's links change; when the new links, counted as a straight
     /// step each, already bring it to 0, that smaller bound. At 0 or above the move
     /// cannot improve the objective, and needs no closer look.
+    #[inline(always)]
     pub(super) fn chain_screen(&self, m: &mut Metric<'_>, removal: i64, e: usize, mv: Move) -> i64 {
         let Move::Chain { s, k, rev, .. } = mv else {
             return i64::MIN;
@@ -278,6 +280,7 @@ impl<O: Positions> Tour<O> {
     /// link change (the new links `(p - 1, q)` and `(p, q + 1)` by table distances or
     /// lower bounds) less the turn cost of the turns at the four cells whose links
     /// change. At 0 or above the move cannot improve the objective.
+    #[inline(always)]
     pub(super) fn reverse_screen(&self, m: &mut Metric<'_>, p: usize, q: usize) -> i64 {
         let at = |j: usize| self.seq.get(j);
         let mut screen = m.table_or_lower(at(p - 1), at(q)).0 as i64 - m.d(at(p - 1), at(p)) as i64;
