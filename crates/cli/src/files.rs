@@ -254,11 +254,9 @@ pub fn remove_pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
 mod tests {
     use super::*;
 
-    fn tempdir(name: &str) -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!("boustro-files-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+    /// A fresh empty directory for one test, removed when the guard is dropped.
+    fn tempdir(name: &str) -> boustro_testkit::TempDir {
+        boustro_testkit::TempDir::new(&format!("boustro-files-{name}-{}", std::process::id()))
     }
 
     fn names(dir: &Path) -> Vec<String> {

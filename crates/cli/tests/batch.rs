@@ -65,7 +65,6 @@ fn batch_writes_one_json_per_map_in_input_order_whatever_the_jobs() {
         }
         tables.push(table);
         jsons.push(docs);
-        let _ = std::fs::remove_dir_all(&dir);
     }
     assert_eq!(tables[0], tables[1], "same table with 1 and 2 jobs");
     assert_eq!(jsons[0], jsons[1], "same plans with 1 and 2 jobs");
@@ -121,7 +120,6 @@ fn batch_json_is_the_plan_commands_json() {
     assert_eq!(doc["options"]["return_home"], true);
     assert_eq!(doc["connectivity"], 4);
     assert_eq!(text, std::fs::read_to_string(dir.join("h2.json")).unwrap());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -144,7 +142,6 @@ fn batch_refuses_duplicate_names_and_unknown_planners() {
     let o = boustro(&["batch", "maps/h2.map", "--planner", "nope"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown planner"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -164,5 +161,4 @@ fn batch_reports_a_bad_map_and_plans_the_others() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("1 of 2 maps could not be planned"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -202,9 +202,9 @@ fn the_timeout_guard_kills_a_hang() {
     // the corpus's 10 s) must kill it and fail the run (Unix only)
     #[cfg(unix)]
     {
-        let dir = std::env::temp_dir().join(format!("boustro-corpus-fifo-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
+        // removed when the test ends, skipped, passed or failed
+        let dir =
+            boustro_testkit::TempDir::new(&format!("boustro-corpus-fifo-{}", std::process::id()));
         let fifo = dir.join("hang.map");
         let made = Command::new("mkfifo").arg(&fifo).status();
         if !made.is_ok_and(|s| s.success()) {
@@ -221,6 +221,5 @@ fn the_timeout_guard_kills_a_hang() {
             "reading a silent FIFO returned"
         );
         assert!(t0.elapsed() < Duration::from_secs(5));
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -4,8 +4,8 @@
 //! every file as it was.
 
 mod common;
-use common::{repo, stderr, tempdir};
-use std::path::{Path, PathBuf};
+use common::{TempDir, repo, stderr, tempdir};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// The output flags of `plan` (all of them work on a ROS map, which has a map frame).
@@ -29,8 +29,9 @@ fn run_in(dir: &Path, args: &[&str]) -> Output {
         .expect("run boustro")
 }
 
-/// A folder with a small ROS map (`map.yaml` naming `map.pgm`) and a Moving AI map.
-fn workspace(name: &str) -> PathBuf {
+/// A folder with a small ROS map (`map.yaml` naming `map.pgm`) and a Moving AI map,
+/// removed when the returned guard is dropped.
+fn workspace(name: &str) -> TempDir {
     let d = tempdir(name);
     for (from, to) in [
         ("tests/corpus/comments.yaml", "map.yaml"),

@@ -122,7 +122,6 @@ fn interrupted_batches_leave_no_partial_or_temporary_file() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(complete_plans(&out), 1000);
     assert!(temporaries(&out).is_empty());
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -74,6 +74,7 @@
 //! let coarse = reduce(&map.grid, Some(&meta), &ReduceOptions { tool_cells: k, ..Default::default() }).unwrap();
 //! assert_eq!(coarse.grid.to_ascii(), ".#\n..\n");
 //! assert_eq!(coarse.uncoverable, 3);
+//! std::fs::remove_dir_all(&dir).unwrap();
 //! ```
 #![deny(missing_docs)]
 // no panics on user input: library code returns errors (see docs/testing.md)

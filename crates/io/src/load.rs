@@ -153,6 +153,7 @@ pub struct LoadedMap {
 /// assert_eq!(map.grid.to_ascii(), "..#\n#..\n");
 /// assert_eq!((map.counts.free, map.counts.occupied, map.counts.unknown), (4, 1, 1));
 /// assert_eq!(map.meta.unwrap().origin, [1.0, 2.0, 0.0]);
+/// std::fs::remove_dir_all(&dir).unwrap();
 /// ```
 pub fn load(path: &Path, opts: &LoadOptions) -> Result<LoadedMap, LoadError> {
     let format = match opts.format.or_else(|| Format::from_path(path)) {

@@ -2,13 +2,13 @@
 //! and every kind of bad input giving a clear one-line error.
 
 use boustro_io::{Format, LoadError, LoadOptions, UnknownCells, load};
-use std::path::{Path, PathBuf};
+use boustro_testkit::TempDir;
+use std::path::Path;
 
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("boustro-io-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// A fresh empty directory for one test, removed when the guard is dropped (at the end
+/// of the test, passed or failed).
+fn tempdir(name: &str) -> TempDir {
+    TempDir::new(&format!("boustro-io-{name}-{}", std::process::id()))
 }
 
 const YAML: &str = "image: m.pgm\nresolution: 0.05\norigin: [-1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
@@ -357,8 +357,8 @@ mod no_panic {
         /// or as a ROS YAML: an error or a map, never a panic.
         #[test]
         fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..200), pgm in any::<bool>()) {
-            let d = std::env::temp_dir().join(format!("boustro-io-fuzz-{}", std::process::id()));
-            std::fs::create_dir_all(&d).unwrap();
+            // one folder per case, removed when the case ends
+            let d = TempDir::new(&format!("boustro-io-fuzz-{}", std::process::id()));
             let mut data = if pgm { b"P5\n# c\n7 5\n255\n".to_vec() } else { Vec::new() };
             data.extend(&bytes);
             std::fs::write(d.join("x.pgm"), &data).unwrap();

@@ -4,7 +4,7 @@
 use boustro_io::reduce::{ReduceOptions, reduce, tool_cells_for};
 use boustro_io::{Format, LoadOptions, UnknownCells, load};
 
-use boustro_testkit::shared;
+use boustro_testkit::{TempDir, shared};
 
 #[test]
 fn turtlebot3_reads_with_its_thresholds() {
@@ -73,8 +73,8 @@ fn depot_grey_205_is_free_there() {
     let text = std::fs::read_to_string(&p)
         .unwrap()
         .replace("0.25", "0.196");
-    let dir = std::env::temp_dir().join(format!("boustro-io-depot-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // removed when the test ends, passed or failed
+    let dir = TempDir::new(&format!("boustro-io-depot-{}", std::process::id()));
     let image = p.parent().unwrap().join("depot.pgm");
     std::fs::write(
         dir.join("depot.yaml"),

@@ -13,6 +13,7 @@ transfer is the rest (tests/transfer.py times the same reply from Cyclone to Cyc
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -104,7 +105,11 @@ def main():
     finally:
         node.terminate()
         node.wait(10)
-        print("".join(open(os.path.join(tmp, "node.log")).readlines()[-3:]), end="")
+        log.close()
+        with open(os.path.join(tmp, "node.log")) as f:
+            print("".join(f.readlines()[-3:]), end="")
+        # the scratch folder (the generated map, the logs, the CLI's CSV) goes with the run
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -33,6 +33,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -715,7 +716,10 @@ def main():
             node.wait(10)
         log.close()
         print("node log (last lines):")
-        print("".join(open(os.path.join(tmp, "node.log")).readlines()[-6:]), end="")
+        with open(os.path.join(tmp, "node.log")) as f:
+            print("".join(f.readlines()[-6:]), end="")
+        # the scratch folder (logs, the CLI's CSVs, params files) goes with the run
+        shutil.rmtree(tmp, ignore_errors=True)
     n = sum(1 for _ in FAILURES)
     print(f"peer: {n} failed" if n else "peer: all checks passed")
 

@@ -1,6 +1,6 @@
 //! Test support shared by Boustro's test suites (a dev-dependency only, never published):
-//! where the shared benchmark maps are, a seeded xorshift generator and random grids, so
-//! that no test file carries its own copy.
+//! where the shared benchmark maps are, a seeded xorshift generator, random grids and a
+//! scratch directory removed when dropped, so that no test file carries its own copy.
 //!
 //! The shared maps (`$BOUSTRO_SHARED_MAPS`, default `../shared/maps` beside the workspace)
 //! are not part of the repository. A test that needs them skips with a message when they
@@ -20,6 +20,7 @@
 #![deny(missing_docs)]
 
 use boustro_grid::Grid;
+use std::ops::Deref;
 use std::path::{Path, PathBuf};
 
 /// The workspace root (the parent of `crates/`).
@@ -101,4 +102,62 @@ pub fn random_grid(rows: u32, cols: u32, seed: u64, blocked_pct: u64) -> Grid {
         g.set_free(g.cell(i), rng.next_u64() % 100 >= blocked_pct);
     }
     g
+}
+
+/// A scratch directory for one test: `std::env::temp_dir()` joined with a name, made
+/// empty when the guard is made and removed with everything in it when the guard is
+/// dropped, so a test leaves nothing behind whether it passes or panics. It derefs to the
+/// [`Path`], so `dir.join(..)`, `&dir` where a `&Path` is expected and `AsRef<Path>`
+/// arguments work as with a `PathBuf`. Keep it alive (bound to a name, not `_`) for as
+/// long as the test or a child process uses the directory.
+///
+/// ```
+/// use boustro_testkit::TempDir;
+/// let dir = TempDir::new(&format!("boustro-testkit-doc-{}", std::process::id()));
+/// std::fs::write(dir.join("a.txt"), "a").unwrap();
+/// let kept = dir.to_path_buf();
+/// assert!(kept.join("a.txt").is_file());
+/// drop(dir);
+/// assert!(!kept.exists());
+/// ```
+#[derive(Debug)]
+pub struct TempDir(PathBuf);
+
+impl TempDir {
+    /// The directory `name` in the system's temporary directory, emptied if an earlier
+    /// run left it there, and created. Panics when it cannot be made.
+    pub fn new(name: &str) -> TempDir {
+        let dir = std::env::temp_dir().join(name);
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir)
+            .unwrap_or_else(|e| panic!("cannot make {}: {e}", dir.display()));
+        TempDir(dir)
+    }
+
+    /// The directory's path.
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Deref for TempDir {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for TempDir {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    /// Removes the directory and everything in it; an error (already gone, a file still
+    /// open elsewhere) is ignored: a test's outcome never depends on its cleanup.
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }

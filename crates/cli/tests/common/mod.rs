@@ -2,6 +2,7 @@
 //! some of them).
 #![allow(dead_code)]
 
+pub use boustro_testkit::TempDir;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -27,14 +28,12 @@ pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// A fresh empty directory for one test, named after the test file and `name`.
-pub fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
+/// A fresh empty directory for one test, named after the test file and `name`, removed
+/// when the returned guard is dropped (at the end of the test, passed or failed).
+pub fn tempdir(name: &str) -> TempDir {
+    TempDir::new(&format!(
         "boustro-{}-{name}-{}",
         env!("CARGO_CRATE_NAME"),
         std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    ))
 }
