@@ -44,11 +44,8 @@ impl<O: Positions> Tour<O> {
             }
             if let Some((mv, d)) = self.find(m, i) {
                 let touched = self.apply_tracked(m, mv);
-                if self.turns >= self.turn_cap {
-                    // over the cap: not made
-                    self.apply_tracked(m, self.inverse(mv));
-                    continue;
-                }
+                // (a move up to the cap is no improvement to `delta_below`)
+                debug_assert!(self.turns < self.turn_cap);
                 total += d;
                 if let Some(u) = undo.as_deref_mut() {
                     u.push(self.inverse(mv));
@@ -305,7 +302,8 @@ impl<O: Positions> Tour<O> {
 
     /// [`Tour::delta`] when it is below `bound`; at or above it, possibly only a lower
     /// bound on it (the link change and the turns after the move are looked at only until
-    /// they settle that).
+    /// they settle that). A move that would bring the turns up to [`Tour::turn_cap`] is
+    /// no better than `bound`, so that a capped descent tries the next move instead.
     pub(super) fn delta_below(&self, m: &mut Metric<'_>, mv: Move, bound: i64) -> i64 {
         let turn = self.params.turn as i64;
         let at = changed_positions(mv);
@@ -325,10 +323,11 @@ impl<O: Positions> Tour<O> {
         // chain every turn stays), counted until they settle it
         let n = self.n();
         let mut delta = links - turn * before;
+        let mut after = 0;
         for &j in at.iter().take_while(|&&j| j < n) {
             if delta >= bound {
                 // the turns after can only add
-                break;
+                return delta;
             }
             // the turn at the cell's place after the move, from its new neighbours
             let a = after_position(mv, j);
@@ -342,7 +341,16 @@ impl<O: Positions> Tour<O> {
             );
             let (duv, dvw) = (m.d_new(u, v), m.d_new(v, w));
             let (h1, h2) = (heading(m, u, v, duv), heading(m, v, w, dvw));
-            delta += turn * i64::from(h1 == JUMP || h2 == JUMP || h1 != h2);
+            let turns = h1 == JUMP || h2 == JUMP || h1 != h2;
+            delta += turn * i64::from(turns);
+            after += usize::from(turns);
+        }
+        if delta < bound
+            && self.turn_cap != usize::MAX
+            && self.turns + after >= self.turn_cap + before as usize
+        {
+            // a move that brings the turns up to the cap is no better than the bound
+            return bound;
         }
         delta
     }
