@@ -60,8 +60,9 @@ impl Flat {
     }
 
     fn renumber(&mut self, lo: usize, hi: usize) {
-        for k in lo..=hi {
-            self.at[self.seq[k] as usize] = k as u32;
+        let at = &mut self.at;
+        for (k, &c) in (lo as u32..).zip(&self.seq[lo..=hi]) {
+            at[c as usize] = k;
         }
     }
 }
