@@ -1,6 +1,7 @@
 //! The node's command line as a process: bad options, ROS arguments, parameters and
 //! params files end it before DDS starts, with one line on stderr and exit status 2.
 
+use boustro_testkit::TempDir;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -17,39 +18,6 @@ fn run(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-/// The test's scratch directory, removed with its files when dropped (at the end of the
-/// test, passed or failed).
-struct TempDir(PathBuf);
-
-impl TempDir {
-    fn new() -> TempDir {
-        let dir = std::env::temp_dir().join(format!("boustro-ros-args-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        TempDir(dir)
-    }
-}
-
-impl std::ops::Deref for TempDir {
-    type Target = Path;
-
-    fn deref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl AsRef<Path> for TempDir {
-    fn as_ref(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 fn params_file(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -58,7 +26,7 @@ fn params_file(dir: &Path, name: &str, text: &str) -> PathBuf {
 
 #[test]
 fn bad_arguments_are_one_line_and_exit_2() {
-    let dir = TempDir::new();
+    let dir = TempDir::new(&format!("boustro-ros-args-{}", std::process::id()));
     let bad_yaml = params_file(
         &dir,
         "bad.yaml",

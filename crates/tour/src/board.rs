@@ -375,19 +375,11 @@ impl Board {
         }
         // bit m: the cell `m` minor steps over on the current major line is reachable
         let mut reach = 1u64;
+        let before_last = !(1u64 << minor);
         for t in 0..major {
             let line = from as isize + t as isize * major_off;
-            let mut next = 0u64;
-            let mut bits = reach;
-            while bits != 0 {
-                let m = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let moves = self.moves[(line + m as isize * minor_off) as usize];
-                next |= u64::from(moves >> major_dir & 1) << m;
-                if m < minor {
-                    next |= u64::from(moves >> diag_dir & 1) << (m + 1);
-                }
-            }
+            let mut next = self.steps_from(reach, line, minor_off, major_dir)
+                | self.steps_from(reach & before_last, line, minor_off, diag_dir) << 1;
             // offsets from which the minor axis can still be closed in the steps left
             let left = major - t - 1;
             if minor > left {
@@ -427,20 +419,27 @@ impl Board {
                 break;
             }
             // down to the next row
-            let mut next = 0u64;
-            let mut bits = reach;
-            while bits != 0 {
-                let m = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let moves = self.moves[(line + m as isize * col_off) as usize];
-                next |= u64::from(moves >> row_dir & 1) << m;
-            }
+            let next = self.steps_from(reach, line, col_off, row_dir);
             if next == 0 {
                 return false;
             }
             reach = next;
         }
         reach >> cols & 1 != 0
+    }
+
+    /// The bits `m` of `reach` whose cell, `m` times `off` from position `line`, has a
+    /// legal step in direction `dir`.
+    fn steps_from(&self, reach: u64, line: isize, off: isize, dir: usize) -> u64 {
+        let mut out = 0u64;
+        let mut bits = reach;
+        while bits != 0 {
+            let m = bits.trailing_zeros();
+            bits &= bits - 1;
+            let moves = self.moves[(line + m as isize * off) as usize];
+            out |= u64::from(moves >> dir & 1) << m;
+        }
+        out
     }
 
     /// Octile estimate between two positions in step-cost units (admissible).
