@@ -4,7 +4,7 @@
 
 use super::order::Positions;
 use super::{JUMP, Metric, Move, Tour, heading};
-use crate::board::STRAIGHT;
+use crate::board::{DIAGONAL, STRAIGHT};
 
 impl<O: Positions> Tour<O> {
     pub(super) fn n(&self) -> usize {
@@ -242,7 +242,8 @@ impl<O: Positions> Tour<O> {
     /// A lower bound on what [`Move::Chain`] `mv` of the chain ending at `e` can gain
     /// back from its [`Tour::removal_part`]: [`Tour::link_delta`]'s first floor (new
     /// links by their table distances or lower bounds, no search) less the turn cost of
-    /// every turn whose cell's links change; when the new links, counted as a straight
+    /// every turn whose cell's links change, plus that of the turns the move makes for
+    /// certain ([`Tour::chain_jump_turns`]); when the new links, counted as a straight
     /// step each, already bring it to 0, that smaller bound. At 0 or above the move
     /// cannot improve the objective, and needs no closer look.
     #[inline(always)]
@@ -254,7 +255,9 @@ impl<O: Positions> Tour<O> {
         let (x, y) = if rev { (e, s) } else { (s, e) };
         let mut screen = removal;
         if self.params.turn > 0 {
-            let turns = usize::from(self.turns_at(m, k)) + usize::from(self.turns_at(m, k + 1));
+            // (the removal counted the turns at `s - 1` and `e + 1` already)
+            let turns = usize::from(k != e + 1 && self.turns_at(m, k))
+                + usize::from(k + 2 != s && self.turns_at(m, k + 1));
             screen -= self.params.turn as i64 * turns as i64;
         }
         let inside = k + 1 < self.n();
@@ -266,30 +269,116 @@ impl<O: Positions> Tour<O> {
         if screen + new * STRAIGHT as i64 >= 0 {
             return screen + new * STRAIGHT as i64;
         }
-        screen += m.table_or_lower(at(k), at(x)).0 as i64;
-        if inside {
-            screen += m.table_or_lower(at(y), at(k + 1)).0 as i64;
+        let kx = m.table_or_lower(at(k), at(x)).0;
+        screen += kx as i64;
+        let yk = if inside {
+            m.table_or_lower(at(y), at(k + 1)).0
+        } else {
+            0
+        };
+        screen += yk as i64;
+        if self.params.turn > 0 && screen < 0 {
+            let certain = self.chain_jump_turns(m, mv, kx, yk);
+            screen += self.params.turn as i64 * certain.len as i64;
         }
         screen
+    }
+
+    /// The positions of the cells that turn after chain move `mv` for certain: where a
+    /// new link is longer than a diagonal step (`kx`, `yk`: lower bounds of the links
+    /// from `k` to the chain and from it to `k + 1`, and the gap's new link from the
+    /// table), a jump, so its end cells turn wherever they keep a link on the other side.
+    pub(super) fn chain_jump_turns(&self, m: &Metric<'_>, mv: Move, kx: u32, yk: u32) -> Marks {
+        let mut certain = Marks::default();
+        let Move::Chain { s, len, k, rev } = mv else {
+            return certain;
+        };
+        let n = self.n();
+        let e = s + len - 1;
+        let inside = k + 1 < n;
+        let (x, y) = if rev { (e, s) } else { (s, e) };
+        if kx > DIAGONAL {
+            // k keeps its link before it (k - 1, or the gap's end when the chain was
+            // right before it); the chain's first cell one after it, unless it is last
+            if k >= 1 {
+                certain.add(k);
+            }
+            if len > 1 || inside {
+                certain.add(x);
+            }
+        }
+        if inside && yk > DIAGONAL {
+            certain.add(y);
+            // k + 1 keeps a link after it unless the chain was all that followed it
+            if if k + 2 == s { e + 1 < n } else { k + 2 < n } {
+                certain.add(k + 1);
+            }
+        }
+        if e + 1 < n {
+            let gap = m.table_or_lower(self.seq.get(s - 1), self.seq.get(e + 1)).0;
+            if gap > DIAGONAL {
+                if s >= 2 {
+                    certain.add(s - 1);
+                }
+                if e + 2 < n || k == e + 1 {
+                    certain.add(e + 1);
+                }
+            }
+        }
+        certain
+    }
+
+    /// [`Tour::chain_jump_turns`] for [`Move::Reverse`] `(p, q)`, `first` and `second`
+    /// lower bounds of its new links `(p - 1, q)` and `(p, q + 1)`: each jump turns at
+    /// both ends where they keep a link on the other side.
+    pub(super) fn reverse_jump_turns(&self, p: usize, q: usize, first: u32, second: u32) -> Marks {
+        let mut certain = Marks::default();
+        if p >= q {
+            return certain;
+        }
+        if first > DIAGONAL {
+            if p >= 2 {
+                certain.add(p - 1);
+            }
+            certain.add(q);
+        }
+        if q + 1 < self.n() && second > DIAGONAL {
+            certain.add(p);
+            if q + 2 < self.n() {
+                certain.add(q + 1);
+            }
+        }
+        certain
     }
 
     /// [`Tour::chain_screen`] for [`Move::Reverse`] `(p, q)`: the first floor of its
     /// link change (the new links `(p - 1, q)` and `(p, q + 1)` by table distances or
     /// lower bounds) less the turn cost of the turns at the four cells whose links
-    /// change. At 0 or above the move cannot improve the objective.
+    /// change, plus that of those it makes for certain ([`Tour::reverse_jump_turns`]).
+    /// At 0 or above the move cannot improve the objective.
     #[inline(always)]
     pub(super) fn reverse_screen(&self, m: &mut Metric<'_>, p: usize, q: usize) -> i64 {
         let at = |j: usize| self.seq.get(j);
-        let mut screen = m.table_or_lower(at(p - 1), at(q)).0 as i64 - m.d(at(p - 1), at(p)) as i64;
-        if q + 1 < self.n() {
-            screen += m.table_or_lower(at(p), at(q + 1)).0 as i64 - m.d(at(q), at(q + 1)) as i64;
-        }
+        let n = self.n();
+        let first = m.table_or_lower(at(p - 1), at(q)).0;
+        let mut screen = first as i64 - m.d(at(p - 1), at(p)) as i64;
+        let second = if q + 1 < n {
+            let d = m.table_or_lower(at(p), at(q + 1)).0;
+            screen += d as i64 - m.d(at(q), at(q + 1)) as i64;
+            d
+        } else {
+            0
+        };
         if self.params.turn > 0 {
             let turns = [p - 1, p, q, q + 1]
                 .iter()
                 .filter(|&&j| self.turns_at(m, j))
                 .count();
             screen -= self.params.turn as i64 * turns as i64;
+            if screen < 0 {
+                let certain = self.reverse_jump_turns(p, q, first, second);
+                screen += self.params.turn as i64 * certain.len as i64;
+            }
         }
         screen
     }
@@ -474,4 +563,20 @@ fn changed_positions(mv: Move) -> [usize; 6] {
         }
     }
     once
+}
+
+/// Distinct positions, at most the six whose links a move changes.
+#[derive(Debug, Default)]
+pub(super) struct Marks {
+    pub(super) at: [usize; 6],
+    pub(super) len: usize,
+}
+
+impl Marks {
+    fn add(&mut self, j: usize) {
+        if !self.at[..self.len].contains(&j) {
+            self.at[self.len] = j;
+            self.len += 1;
+        }
+    }
 }

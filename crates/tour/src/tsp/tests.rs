@@ -271,6 +271,34 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
             let before = objective(&mut m, &t.seq.to_vec(), 10);
             let original = t.seq.to_vec();
             let d = t.delta(&mut m, mv);
+            // the screens that spare most moves the full evaluation never exceed it
+            let screen = match mv {
+                Move::Reverse(p, q) => t.reverse_screen(&mut m, p, q),
+                Move::Chain { s, len, .. } => {
+                    let e = s + len - 1;
+                    let removal = t.removal_part(&mut m, s, e);
+                    t.chain_screen(&mut m, removal, e, mv)
+                }
+            };
+            assert!(
+                screen <= d,
+                "closed {closed}: {mv:?}: screen {screen} above {d}"
+            );
+            // the cells the screens count as turning after the move for certain do
+            let lower =
+                |m: &Metric<'_>, a: usize, b: usize| m.table_or_lower(original[a], original[b]).0;
+            let certain = match mv {
+                Move::Reverse(p, q) => {
+                    let second = if q + 1 < n { lower(&m, p, q + 1) } else { 0 };
+                    t.reverse_jump_turns(p, q, lower(&m, p - 1, q), second)
+                }
+                Move::Chain { s, len, k, rev } => {
+                    let e = s + len - 1;
+                    let (x, y) = if rev { (e, s) } else { (s, e) };
+                    let yk = if k + 1 < n { lower(&m, y, k + 1) } else { 0 };
+                    t.chain_jump_turns(&m, mv, lower(&m, k, x), yk)
+                }
+            };
             // below a bound: exact, or a lower bound at least the bound
             let cut = t.delta_below(&mut m, mv, 0);
             assert!(
@@ -278,6 +306,10 @@ fn delta_matches_full_recount_on<O: Positions>(make: fn(&[u32], usize) -> O) {
                 "{mv:?}: {cut} against {d}"
             );
             t.apply_tracked(&mut m, mv);
+            for &j in &certain.at[..certain.len] {
+                let now = t.pos(original[j]).unwrap();
+                assert!(t.turn_here(&mut m, now), "{mv:?}: position {j} turns");
+            }
             let after = objective(&mut m, &t.seq.to_vec(), 10);
             assert_eq!(after - before, d, "closed {closed}: {mv:?}");
             if closed {
