@@ -310,11 +310,13 @@ impl<O: Positions> Tour<O> {
         if inside && yk > DIAGONAL {
             certain.add(y);
             // k + 1 keeps a link after it unless the chain was all that followed it
-            if if k + 2 == s { e + 1 < n } else { k + 2 < n } {
+            let followed = if k + 2 == s { e + 1 < n } else { k + 2 < n };
+            if followed {
                 certain.add(k + 1);
             }
         }
         if e + 1 < n {
+            // (the chain's removal looked this bound up too: passing it down costs more)
             let gap = m.table_or_lower(self.seq.get(s - 1), self.seq.get(e + 1)).0;
             if gap > DIAGONAL {
                 if s >= 2 {
