@@ -806,10 +806,9 @@ mod tests {
 
     #[test]
     fn each_shared_map_is_measured_when_present() {
-        let dir = TempDir(
-            std::env::temp_dir().join(format!("xtask-scaling-cases-{}", std::process::id())),
-        );
-        let tb3 = dir.0.join(INDOOR[0].0);
+        let dir =
+            boustro_testkit::TempDir::new(&format!("xtask-scaling-cases-{}", std::process::id()));
+        let tb3 = dir.join(INDOOR[0].0);
         std::fs::create_dir_all(tb3.parent().unwrap()).unwrap();
         std::fs::write(&tb3, "").unwrap();
         let settings = |shared_maps| Settings {
@@ -819,7 +818,7 @@ mod tests {
             shared_maps,
         };
         // the maze absent, one indoor map present: its rows stay, the others are named
-        let (found, note) = cases(&settings(Some(dir.0.clone())));
+        let (found, note) = cases(&settings(Some(dir.to_path_buf())));
         let indoor: Vec<u32> = found
             .iter()
             .filter_map(|c| match c {
@@ -838,16 +837,6 @@ mod tests {
         let (found, note) = cases(&settings(None));
         assert_eq!(found.len(), SIDES.len());
         assert!(note.is_some());
-    }
-
-    /// A scratch directory removed with its files when dropped, so that the test above
-    /// leaves nothing behind when it fails either.
-    struct TempDir(std::path::PathBuf);
-
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
     }
 
     #[test]
