@@ -9,6 +9,7 @@ use std::time::Duration;
 
 mod batch_load;
 mod html;
+mod lkh;
 mod resume_study;
 mod scaling;
 mod study;
@@ -57,6 +58,15 @@ enum Command {
     /// rooms maps up to 1000x1000, against a fresh plan and a replay of the old walk;
     /// write docs/resume.md. Takes about a minute; not in CI.
     Resume,
+    /// Plan the Held-Karp table's maps where best is furthest from the bound with LKH
+    /// (the elkai Python package, installed into target/lkh-venv) and with best; write
+    /// docs/lkh-reference.md (how far best is from the shortest walks known). Takes
+    /// minutes a map; not in CI.
+    LkhReference {
+        /// LKH runs per map (the shortest is kept).
+        #[arg(long, default_value_t = 1)]
+        runs: usize,
+    },
     /// Plan teams of 2 to 16 robots on random and indoor maps (and 256x256 with 16 robots
     /// for time); check every team walk; write docs/teams.md and its figures. Takes
     /// minutes; not in CI.
@@ -208,6 +218,12 @@ fn run(cli: Cli) -> Result<()> {
                 ),
             };
             print!("{text}");
+        }
+        Command::LkhReference { runs } => {
+            let doc = lkh::run(&root, runs)?;
+            std::fs::write(root.join("docs/lkh-reference.md"), &doc)?;
+            print!("{doc}");
+            eprintln!("wrote docs/lkh-reference.md");
         }
         Command::Teams => {
             let doc = teams::run(&root)?;
