@@ -80,7 +80,9 @@ fn cases(root: &Path) -> Result<Vec<Case>> {
 }
 
 /// The cells reachable from `start` (`start` first, then row-major) and the shortest
-/// legal walk between every pair of them (row-major table).
+/// legal walk between every pair of them (row-major table). Exact lengths, for LKH's
+/// weights and the validator's length check: the metrics crate's Held-Karp table rounds
+/// down to `f32` (right for a bound) and is private to it.
 fn geodesic(grid: &Grid, start: Cell, conn: Connectivity) -> (Vec<Cell>, Vec<Length>) {
     let reach = boustro::grid::components::reachable(grid, start);
     let mut cells = vec![start];
