@@ -352,7 +352,7 @@ mod tests {
         assert_eq!(cells[0], start);
         assert_eq!(cells.len(), grid.free_count());
         let n = cells.len();
-        let mut astar = boustro::astar::AStar::new(&grid, Connectivity::Eight);
+        let mut astar = AStar::new(&grid, Connectivity::Eight);
         for (a, &ca) in cells.iter().enumerate() {
             for (b, &cb) in cells.iter().enumerate() {
                 let want = astar.length(ca, cb).unwrap().unwrap();
