@@ -127,6 +127,7 @@ pub fn candidate_walks(name: &str, root: &Path) -> Result<String> {
         effort: opts.effort,
         turn_weight: opts.turn_weight,
         end: None,
+        deadline: None,
     };
     let mut walks = candidates(&grid, &Coverage::all(&reach), s, &tour, Some(reference));
     walks.push(paper);

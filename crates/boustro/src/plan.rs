@@ -4,7 +4,7 @@ use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Connectivity, Grid};
 use boustro_sequence::Order;
 use serde::{Deserialize, Serialize};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Options shared by every planner.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -25,9 +25,43 @@ pub struct PlanOptions {
     /// at the end. Ignored with `return_home`.
     #[serde(default)]
     pub end: Option<Cell>,
+    /// A time limit on `best`'s search, in seconds from the start of each plan (each
+    /// zone's and each robot's its own): where it is reached the search stops and the
+    /// shortest walk found by then is returned ([`StageTimings::time_limit_reached`]
+    /// says so). Opt-in, and it gives up determinism: a cut search depends on the
+    /// machine's speed and load. `None` (the default): the budget is by work alone.
+    /// The greedy walks, the paper's plan and the output are always made, so a plan may
+    /// take longer than the limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_seconds: Option<f64>,
 }
 
 impl PlanOptions {
+    /// The instant at which a search begun at `start` stops, from
+    /// [`PlanOptions::max_seconds`].
+    ///
+    /// ```
+    /// use boustro::PlanOptions;
+    /// use std::time::{Duration, Instant};
+    /// let now = Instant::now();
+    /// let o = PlanOptions { max_seconds: Some(2.5), ..PlanOptions::default() };
+    /// assert_eq!(o.deadline(now), Ok(Some(now + Duration::from_millis(2500))));
+    /// assert_eq!(PlanOptions::default().deadline(now), Ok(None));
+    /// let bad = PlanOptions { max_seconds: Some(-1.0), ..o };
+    /// assert!(bad.deadline(now).is_err());
+    /// ```
+    pub fn deadline(&self, start: Instant) -> Result<Option<Instant>, PlanError> {
+        let Some(seconds) = self.max_seconds else {
+            return Ok(None);
+        };
+        let bad = || PlanError::BadTimeLimit {
+            seconds: seconds.to_string(),
+        };
+        let limit = Duration::try_from_secs_f64(seconds).map_err(|_| bad())?;
+        // (a limit too far to add is no limit)
+        Ok(start.checked_add(limit))
+    }
+
     /// Where the walk must end, if anywhere: the start with `return_home`, else `end`.
     ///
     /// ```
@@ -57,6 +91,7 @@ impl Default for PlanOptions {
             turn_weight: 0.0,
             effort: Effort::Normal,
             end: None,
+            max_seconds: None,
         }
     }
 }
@@ -152,6 +187,14 @@ pub enum PlanError {
         /// The map's cells.
         cells: usize,
     },
+    /// [`PlanOptions::max_seconds`] is negative or not a number.
+    #[error(
+        "time limit {seconds} is not a number of seconds of at least 0 (expected, for example, 2.5)"
+    )]
+    BadTimeLimit {
+        /// The limit asked for, as written.
+        seconds: String,
+    },
     /// A transition found no path although both ends are reachable (a bug).
     #[error("internal error: no path from {from} to {to} inside one component")]
     Disconnected {
@@ -171,6 +214,10 @@ pub struct StageTimings {
     pub sequence: Duration,
     /// Building the walk: sweeps and transitions.
     pub transitions: Duration,
+    /// Whether [`PlanOptions::max_seconds`] stopped the search before its budget was
+    /// spent (the walk then depends on the machine's speed).
+    #[serde(default)]
+    pub time_limit_reached: bool,
 }
 
 /// A coverage plan: the walk, and everything needed to explain and judge it.

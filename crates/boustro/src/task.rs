@@ -209,6 +209,7 @@ pub(crate) fn by_parts<P: Planner + ?Sized>(
         ..opts.clone()
     };
     let mut sequence = std::time::Duration::ZERO;
+    let mut time_limit_reached = false;
     loop {
         let here = path.end();
         let Some(entry) = nearest(grid, here, |i| {
@@ -239,6 +240,7 @@ pub(crate) fn by_parts<P: Planner + ?Sized>(
         let local = Cell::new(entry.row - r0, entry.col - c0);
         let sub_plan = p.plan(&sub, local, &sub_opts)?;
         sequence += sub_plan.timings.sequence;
+        time_limit_reached |= sub_plan.timings.time_limit_reached;
         for leg in &sub_plan.path.legs {
             let cells: Vec<Cell> = sub_plan
                 .path
@@ -274,6 +276,7 @@ pub(crate) fn by_parts<P: Planner + ?Sized>(
             decompose: std::time::Duration::ZERO,
             sequence,
             transitions: elapsed.saturating_sub(sequence),
+            time_limit_reached,
         },
         zones: Zones::default(),
     })

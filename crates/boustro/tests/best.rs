@@ -306,6 +306,49 @@ fn deterministic() {
     }
 }
 
+/// `max_seconds`: no limit at all, a limit already reached (the search stops at once:
+/// a valid walk, never longer than `paper`'s, said to be cut short) and one far away
+/// (the same walk as without a limit); a negative one is an error.
+#[test]
+fn a_time_limit_cuts_the_search_short_and_says_so() {
+    for c in small_families(2)
+        .into_iter()
+        .filter(|c| !c.name.starts_with("tree"))
+    {
+        let (full, _, _) = run("best", &c, &PlanOptions::default());
+        assert!(!full.timings.time_limit_reached);
+        let limit = |s| PlanOptions {
+            max_seconds: Some(s),
+            ..PlanOptions::default()
+        };
+        let (far, _, _) = run("best", &c, &limit(3600.0));
+        assert_eq!(far.path, full.path, "{}", c.name);
+        assert!(!far.timings.time_limit_reached);
+        let (cut, r, _) = run("best", &c, &limit(0.0));
+        assert!(cut.timings.time_limit_reached, "{}", c.name);
+        assert_eq!(r.coverage_pct, 100.0, "{}", c.name);
+        let (_, paper, _) = run("paper", &c, &PlanOptions::default());
+        assert!(cut.length() <= paper.total_path + 1e-9, "{}", c.name);
+        assert_eq!(cut.options.max_seconds, Some(0.0));
+    }
+    let c = &small_families(1)[0];
+    let err = planner("best")
+        .unwrap()
+        .plan(
+            &c.grid,
+            c.start,
+            &PlanOptions {
+                max_seconds: Some(-1.0),
+                ..PlanOptions::default()
+            },
+        )
+        .unwrap_err();
+    assert!(
+        matches!(err, boustro::PlanError::BadTimeLimit { .. }),
+        "{err}"
+    );
+}
+
 #[test]
 fn turn_weight_trades_length_for_turns() {
     for c in small_families(5) {

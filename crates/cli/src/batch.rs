@@ -46,6 +46,8 @@ struct Done {
     length_over_lower_bound: f64,
     turns: usize,
     time: Duration,
+    /// `--max-seconds` cut the search short.
+    time_limit_reached: bool,
     valid: bool,
 }
 
@@ -116,6 +118,7 @@ fn plan_one(map: &Path, json: Option<&Path>, args: &BatchArgs, opts: &PlanOption
         length_over_lower_bound: report.length_over_lower_bound,
         turns: report.turns,
         time,
+        time_limit_reached: plan.timings.time_limit_reached,
         valid,
     })
 }
@@ -209,13 +212,18 @@ pub fn cmd_batch(args: BatchArgs) -> Result<()> {
         match r {
             Ok(d) => writeln!(
                 out,
-                "| {} | {} | {:.3} | {:.3} | {} | {:.3} ms | {} |",
+                "| {} | {} | {:.3} | {:.3} | {} | {:.3} ms{} | {} |",
                 map.display(),
                 d.cells,
                 d.length,
                 d.length_over_lower_bound,
                 d.turns,
                 d.time.as_secs_f64() * 1e3,
+                if d.time_limit_reached {
+                    " (time limit reached)"
+                } else {
+                    ""
+                },
                 if d.valid { "yes" } else { "NO" }
             )?,
             Err(e) => {

@@ -163,6 +163,13 @@ pub(crate) struct PlanningArgs {
     /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     pub effort: Effort,
+    /// For `--planner best`: stop the search after S seconds of each plan (each zone's
+    /// and robot's its own) and keep the shortest walk found by then. Opt-in: a search
+    /// cut short depends on the machine's speed, so the same input may give another
+    /// walk; the summary says when the limit was reached. Default: no limit (the
+    /// budget is by work alone).
+    #[arg(long, value_name = "S", value_parser = parse_seconds, allow_negative_numbers = true)]
+    pub max_seconds: Option<f64>,
     /// Largest map accepted, in cells.
     #[arg(long, default_value_t = Grid::DEFAULT_CELL_LIMIT)]
     pub max_cells: u64,
@@ -178,6 +185,7 @@ impl PlanningArgs {
             turn_weight: self.turn_weight,
             effort: self.effort,
             end: None,
+            max_seconds: self.max_seconds,
         }
     }
 }
@@ -264,6 +272,15 @@ fn parse_turn_weight(text: &str) -> Result<f64, String> {
         Ok(w) if w.is_finite() && w >= 0.0 => Ok(w),
         _ => Err(format!(
             "expected a number of at least 0 (for example 0.5), found {text:?}"
+        )),
+    }
+}
+
+pub(crate) fn parse_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s >= 0.0 => Ok(s),
+        _ => Err(format!(
+            "expected a number of seconds of at least 0 (for example 2.5), found {text:?}"
         )),
     }
 }
@@ -648,6 +665,16 @@ pub(crate) fn print_summary(
         plan.path.connectivity,
         plan.path.start
     );
+    if let Some(limit) = plan.options.max_seconds {
+        out!(
+            "time limit  {limit} s: {}",
+            if plan.timings.time_limit_reached {
+                "reached, the search was cut short (another run may give another walk)"
+            } else {
+                "not reached (the search ran its full budget)"
+            }
+        );
+    }
     // planners that sweep the paper's segments report them and their transitions;
     // the others (best) their legs: cover runs and shortest-path transitions
     let sweeps_segments = !plan.order.visits.is_empty();

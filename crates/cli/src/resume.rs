@@ -52,6 +52,10 @@ pub struct ResumeArgs {
     /// Effort for `best` (default: the plan's).
     #[arg(long, value_parser = crate::parse_effort)]
     pub effort: Option<Effort>,
+    /// A time limit on `best`'s search in seconds (as `boustro plan --max-seconds`;
+    /// default: the plan's own, usually none).
+    #[arg(long, value_name = "S", value_parser = crate::parse_seconds, allow_negative_numbers = true)]
+    pub max_seconds: Option<f64>,
     /// Write the new plan as JSON.
     #[arg(long, value_name = "FILE")]
     pub json: Option<PathBuf>,
@@ -236,7 +240,8 @@ fn where_now(
     })
 }
 
-/// The plan's options, its way home now a way to its start, and `--effort`.
+/// The plan's options, its way home now a way to its start, `--effort` and
+/// `--max-seconds`.
 fn options(args: &ResumeArgs, doc: &PlanDocument) -> PlanOptions {
     let mut opts: PlanOptions = doc.options.clone();
     if opts.return_home {
@@ -245,6 +250,9 @@ fn options(args: &ResumeArgs, doc: &PlanDocument) -> PlanOptions {
     }
     if let Some(e) = args.effort {
         opts.effort = e;
+    }
+    if let Some(s) = args.max_seconds {
+        opts.max_seconds = Some(s);
     }
     opts
 }

@@ -87,14 +87,7 @@ pub(crate) fn cmd_plan_team(args: PlanArgs, k: usize) -> Result<()> {
     let zones = args.zones.zones(&prepared)?;
     let label = args.zones.label(map);
     let read_time = t0.elapsed();
-    let plan_opts = PlanOptions {
-        connectivity: args.planning.connectivity.into(),
-        return_home: args.planning.return_home,
-        heuristic: args.planning.heuristic.into(),
-        turn_weight: args.planning.turn_weight,
-        effort: args.planning.effort,
-        end: None,
-    };
+    let plan_opts = args.planning.options();
     let spread = args.start.is_empty() && args.zones.start_pose.is_empty();
     let starts = team_starts(&args, k, &prepared, &zones, &label, &plan_opts)?;
     let opts = TeamOptions {

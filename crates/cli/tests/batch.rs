@@ -162,3 +162,34 @@ fn batch_reports_a_bad_map_and_plans_the_others() {
     assert!(err.contains("1 of 2 maps could not be planned"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// `--max-seconds` applies to each map's plan, and the table marks the plans it cut short.
+#[test]
+fn batch_marks_the_plans_a_time_limit_cut_short() {
+    let table = |limit: &str| {
+        let o = boustro(&[
+            "batch",
+            "maps/h3.map",
+            "maps/h2.map",
+            "--max-seconds",
+            limit,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .skip(2)
+            .map(|l| {
+                l.split('|')
+                    .map(|c| c.trim().to_string())
+                    .collect::<Vec<_>>()
+            })
+            .collect::<Vec<_>>()
+    };
+    for row in table("0") {
+        assert!(row[6].ends_with(" ms (time limit reached)"), "{row:?}");
+        assert_eq!(row[7], "yes", "{row:?}");
+    }
+    for row in table("3600") {
+        assert!(row[6].ends_with(" ms"), "{row:?}");
+    }
+}

@@ -407,6 +407,47 @@ fn effort_chooses_the_budget_of_best() {
     );
 }
 
+/// `--max-seconds`: a limit reached at once still gives a valid, complete walk, the
+/// summary says the search was cut short and the JSON records the limit; without it the
+/// JSON has no `max_seconds` (the same bytes as before the option existed); a negative
+/// limit is one error line and exit 2.
+#[test]
+fn max_seconds_cuts_the_search_short_and_says_so() {
+    let dir = tempdir("max-seconds");
+    let (cut, full) = (dir.join("cut.json"), dir.join("full.json"));
+    let o = boustro(&[
+        "plan",
+        "maps/h3.map",
+        "--max-seconds",
+        "0",
+        "--json",
+        cut.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("time limit  0 s: reached"), "{out}");
+    assert!(out.contains("validator   valid: 2213 of 2213"), "{out}");
+    let o = boustro(&["plan", "maps/h3.map", "--json", full.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stdout(&o).contains("time limit"));
+    let (cut, full) = (read_json(&cut), read_json(&full));
+    assert_eq!(cut["options"]["max_seconds"], 0.0);
+    assert!(
+        full["options"].get("max_seconds").is_none(),
+        "{}",
+        full["options"]
+    );
+    assert!(cut["length"].as_f64() > full["length"].as_f64());
+    let far = boustro(&["plan", "maps/h3.map", "--max-seconds", "3600"]);
+    assert!(stdout(&far).contains("time limit  3600 s: not reached"));
+    for bad in ["-1", "NaN", "soon"] {
+        assert_error(
+            &boustro(&["plan", "maps/h1.map", "--max-seconds", bad]),
+            "expected a number of seconds of at least 0",
+        );
+    }
+}
+
 #[test]
 fn json_records_the_options_the_plan_was_made_with() {
     let dir = tempdir("json-options");

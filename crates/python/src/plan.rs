@@ -422,6 +422,13 @@ impl Plan {
         to_py(py, &self.inner.options)
     }
 
+    /// Whether ``max_seconds`` cut the search short (the walk then depends on the
+    /// machine's speed); ``False`` without a limit.
+    #[getter]
+    fn time_limit_reached(&self) -> bool {
+        self.inner.timings.time_limit_reached
+    }
+
     /// ``(rows, cols)`` of the grid planned on.
     #[getter]
     fn shape(&self) -> (u32, u32) {
@@ -551,6 +558,11 @@ impl Plan {
 /// turn_weight : float
 ///     For ``best``: the cost of one turn in cell lengths (``length + W x turns``), at
 ///     least 0; 0 keeps the shortest walk.
+/// max_seconds : float, optional
+///     For ``best``: stop the search after this many seconds and keep the shortest walk
+///     found by then (at least 0). Opt-in: a search cut short depends on the machine's
+///     speed, so the same input may give another walk; ``Plan.time_limit_reached`` says
+///     whether it was. Default: no limit.
 /// end : (row, col) or "ROW,COL", optional
 ///     A cell the walk must end in (a dock).
 /// region : numpy.ndarray or path, optional
@@ -590,8 +602,9 @@ impl Plan {
 #[pyfunction]
 #[pyo3(signature = (
     grid, start=None, planner="best", *, connectivity=8, return_home=false,
-    heuristic="euclidean", effort="normal", turn_weight=0.0, end=None, region=None,
-    keepout=None, stay_inside=false, start_pose=None, end_pose=None, waypoints="all"
+    heuristic="euclidean", effort="normal", turn_weight=0.0, max_seconds=None, end=None,
+    region=None, keepout=None, stay_inside=false, start_pose=None, end_pose=None,
+    waypoints="all"
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
@@ -604,6 +617,7 @@ pub fn plan(
     heuristic: &str,
     effort: &str,
     turn_weight: f64,
+    max_seconds: Option<f64>,
     end: Option<&Bound<'_, PyAny>>,
     region: Option<&Bound<'_, PyAny>>,
     keepout: Option<&Bound<'_, PyAny>>,
@@ -619,6 +633,11 @@ pub fn plan(
     if !(turn_weight.is_finite() && turn_weight >= 0.0) {
         return Err(errors::value(format!(
             "turn_weight {turn_weight}: expected a number of at least 0 (for example 0.5)"
+        )));
+    }
+    if let Some(s) = max_seconds.filter(|s| !(s.is_finite() && *s >= 0.0)) {
+        return Err(errors::value(format!(
+            "max_seconds {s}: expected a number of seconds of at least 0 (for example 2.5)"
         )));
     }
     let mode = waypoint_mode(waypoints)?;
@@ -685,6 +704,7 @@ pub fn plan(
         turn_weight,
         effort,
         end,
+        max_seconds,
     };
     let (made, seconds) = py.detach(|| {
         let t = std::time::Instant::now();

@@ -137,6 +137,8 @@ PARSER = [
     ("start with one number", lambda: P(L("maps/h1.map"), start="4"), ValueError, '"4" is not a cell (expected ROW,COL'),
     ("route to an unparsable cell", lambda: R(L("maps/h1.map"), (4, 0), "x"), ValueError, '"x" is not a cell'),
     ("zone: --stay-inside without --region", lambda: P(L("maps/h1.map"), stay_inside=True), ValueError, "--region"),
+    ("negative time limit", lambda: P(L("maps/h1.map"), max_seconds=-1), ValueError,
+     "expected a number of seconds of at least 0 (for example 2.5)"),
 ]
 
 
@@ -185,6 +187,7 @@ API = [
      'unknown effort "max" (expected fast, normal or thorough)'),
     ("negative turn weight", lambda: P(np.ones((5, 5), dtype=bool), turn_weight=-1), ValueError, "at least 0"),
     ("nan turn weight", lambda: P(np.ones((5, 5), dtype=bool), turn_weight=float("nan")), ValueError, "at least 0"),
+    ("nan time limit", lambda: P(np.ones((5, 5), dtype=bool), max_seconds=float("nan")), ValueError, "at least 0"),
     ("unknown heuristic", lambda: P(np.ones((5, 5), dtype=bool), heuristic="zero"), ValueError, "euclidean"),
     ("unknown waypoints", lambda: P(np.ones((5, 5), dtype=bool), waypoints="some"), ValueError, "turns"),
     ("start and start_pose", lambda: P(h1_frame(), start=(0, 0), start_pose=(0.1, 0.1)), ValueError, "together"),

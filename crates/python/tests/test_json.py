@@ -22,6 +22,7 @@ OPTIONS = [
     (["--planner", "astar-assisted", "--heuristic", "octile", "--start", "0,0"],
      {"planner": "astar-assisted", "heuristic": "octile", "start": (0, 0)}),
     (["--planner", "tsp"], {"planner": "tsp"}),
+    (["--max-seconds", "3600"], {"max_seconds": 3600.0}),
 ]
 
 
@@ -142,3 +143,13 @@ def test_to_json_is_deterministic_and_pickles():
     m2 = pickle.loads(pickle.dumps(m))
     assert np.array_equal(m2.grid, m.grid) and m2.path == m.path and m2.map_file == m.map_file
     assert boustro.plan(m2).to_json() == a.to_json()
+
+
+def test_a_time_limit_reached_is_said_and_recorded():
+    grid = boustro.load_map("maps/h3.map")
+    full = boustro.plan(grid)
+    cut = boustro.plan(grid, max_seconds=0)
+    assert not full.time_limit_reached and "max_seconds" not in full.options
+    assert cut.time_limit_reached and cut.options["max_seconds"] == 0
+    assert cut.valid and boustro.validate(grid, cut).valid
+    assert cut.length > full.length

@@ -49,6 +49,7 @@ pub const PARAMETERS: &[(&str, &str)] = &[
     ("inflate", "a double, metres (0: none)"),
     ("planner", "a planner's name"),
     ("effort", "fast, normal or thorough"),
+    ("max_seconds", "a double, seconds (0: no limit)"),
     ("connectivity", "the integer 4 or 8"),
     ("waypoints", "all or turns"),
     ("unknown", "obstacle or free"),
@@ -818,7 +819,7 @@ impl<'de> Deserialize<'de> for Yaml {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     /// `tool_size`, `inflate`, `planner`, `effort`, `connectivity`, `waypoints`: what a
-    /// request leaves empty.
+    /// request leaves empty; `max_seconds`.
     pub plan: PlanDefaults,
     /// `unknown`.
     pub unknown: UnknownCells,
@@ -904,6 +905,13 @@ impl Settings {
                 self.plan.effort = string()?
                     .parse()
                     .map_err(|_: String| wrong(expected.to_string()))?
+            }
+            "max_seconds" => {
+                let v = double()?;
+                if v < 0.0 {
+                    return Err(wrong(expected.to_string()));
+                }
+                self.plan.max_seconds = Some(v).filter(|&v| v != 0.0);
             }
             "connectivity" => {
                 self.plan.connectivity = match &p.value {

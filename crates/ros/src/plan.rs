@@ -31,6 +31,9 @@ pub struct PlanDefaults {
     pub connectivity: Connectivity,
     /// `--waypoints` / `waypoints`.
     pub waypoints: WaypointMode,
+    /// `--max-seconds` / `max_seconds`: the time limit on `best`'s search of each
+    /// request (`None`: none).
+    pub max_seconds: Option<f64>,
 }
 
 impl Default for PlanDefaults {
@@ -43,6 +46,7 @@ impl Default for PlanDefaults {
             effort: Effort::Normal,
             connectivity: Connectivity::Eight,
             waypoints: WaypointMode::All,
+            max_seconds: None,
         }
     }
 }
@@ -126,6 +130,8 @@ pub struct Planned {
     pub kinds: Vec<u8>,
     /// The walk's length, metres.
     pub length: f64,
+    /// The time limit cut the search short.
+    pub time_limit_reached: bool,
 }
 
 /// Answer `req` on `map` (`None`: no map yet): a successful response with the path, or
@@ -144,7 +150,12 @@ pub fn respond(
     match result {
         Ok(p) => ComputeCoveragePathResponse {
             success: true,
-            message: String::new(),
+            message: match d.plan.max_seconds {
+                Some(s) if p.time_limit_reached => {
+                    format!("time limit {s} s reached: the search was cut short")
+                }
+                _ => String::new(),
+            },
             path: p.path,
             kinds: p.kinds,
             length: p.length,
@@ -260,6 +271,7 @@ pub fn plan_request(
         connectivity: d.plan.connectivity,
         effort,
         end,
+        max_seconds: d.plan.max_seconds,
         ..PlanOptions::default()
     };
     let plan = boustro::plan_with_zones(grid, start, &planner, &opts, &zones)
@@ -276,6 +288,7 @@ pub fn plan_request(
         path,
         kinds,
         length,
+        time_limit_reached: plan.timings.time_limit_reached,
     })
 }
 
@@ -479,6 +492,44 @@ mod tests {
             assert_eq!(poses(&mine), poses(&r));
             assert_eq!(mine.kinds, r.kinds);
         }
+    }
+
+    /// `max_seconds`: a limit reached at once still plans every cell and says so in the
+    /// reply's message; without one the message is empty.
+    #[test]
+    fn a_time_limit_reached_is_said_in_the_message() {
+        // 24 x 24 at 1 m, pillars every 3 cells: a map the search improves on
+        let mut m = OccupancyGrid::default();
+        (m.info.width, m.info.height, m.info.resolution) = (24, 24, 1.0);
+        m.data = (0..24 * 24)
+            .map(|i| {
+                if (i / 24) % 3 == 1 && (i % 24) % 3 == 1 {
+                    100
+                } else {
+                    0
+                }
+            })
+            .collect();
+        let map = loaded_map(&m, &Thresholds::default(), 10_000).unwrap();
+        let req = ComputeCoveragePathRequest::default();
+        let plain = respond(Some(&map), &req, &Defaults::default());
+        assert!(
+            plain.success && plain.message.is_empty(),
+            "{}",
+            plain.message
+        );
+        let mut d = Defaults::default();
+        d.plan.max_seconds = Some(1e-9);
+        let cut = respond(Some(&map), &req, &d);
+        assert!(cut.success, "{}", cut.message);
+        assert_eq!(
+            cut.message,
+            "time limit 0.000000001 s reached: the search was cut short"
+        );
+        // every cell covered as in the plan without a limit
+        let covers =
+            |r: &ComputeCoveragePathResponse| r.kinds.iter().filter(|&&k| k == KIND_COVER).count();
+        assert_eq!(covers(&cut), covers(&plain));
     }
 
     #[test]

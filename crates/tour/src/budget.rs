@@ -112,6 +112,7 @@ pub(crate) fn quick(
         } else {
             tsp::Params::default().search_limit
         },
+        deadline: opts.deadline,
         ..tsp::Params::default()
     };
     let closed = opts.return_home || opts.end.is_some();
@@ -571,7 +572,10 @@ pub(crate) fn thorough(
         (DEFAULT_TURN, true, 0.25, false),
         (4 * DEFAULT_TURN, true, 0.1, false),
     ];
-    let base = tsp::Params::default();
+    let base = tsp::Params {
+        deadline: opts.deadline,
+        ..tsp::Params::default()
+    };
     // with the return home the orders are closed tours (the start first and last), so
     // the local search sees the way back
     let closed = opts.return_home || opts.end.is_some();

@@ -17,7 +17,7 @@
 //!
 //! [`choose`] then picks one with the user's turn weight. The budget is an [`Effort`]
 //! and the size of the map, never the clock, so the same input gives the same walk on
-//! any machine. Measurements: `docs/planners.md` and `docs/performance.md`.
+//! any machine (unless a [`TourOptions::deadline`] is asked for and reached). Measurements: `docs/planners.md` and `docs/performance.md`.
 //!
 //! ```
 //! use boustro_grid::{Cell, Connectivity, Grid};
@@ -133,6 +133,11 @@ pub struct TourOptions {
     /// the start last with [`TourOptions::return_home`], so the way there is optimised
     /// with the rest. Ignored with `return_home`.
     pub end: Option<Cell>,
+    /// Stop improving at this instant and return the walks found by then (opt-in; the
+    /// greedy walks and the neighbour table are always made). This gives up
+    /// determinism: where the search is cut short, the walk depends on the machine's
+    /// speed and load. `None` (the default) keeps the budget by work alone.
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl Default for TourOptions {
@@ -143,6 +148,7 @@ impl Default for TourOptions {
             effort: Effort::Normal,
             turn_weight: 0.0,
             end: None,
+            deadline: None,
         }
     }
 }

@@ -211,3 +211,39 @@ fn a_walk_of_straight_steps_is_taken_as_it_is_when_it_beats_the_reference() {
         assert!(searched.contains(&one[0]));
     }
 }
+
+/// A deadline that has passed stops every descent and kick before its first move, so
+/// the walks are the constructions' own (longer than the searched walk, still complete
+/// and legal), the same on every run; a deadline far ahead changes nothing.
+#[test]
+fn a_passed_deadline_stops_the_search_and_a_far_one_changes_nothing() {
+    let grid = map();
+    let start = Cell::new(7, 0);
+    let reach = reachable(&grid, start);
+    let cover = Coverage::all(&reach);
+    for effort in [Effort::Normal, Effort::Thorough] {
+        for connectivity in [Connectivity::Four, Connectivity::Eight] {
+            let opts = TourOptions {
+                effort,
+                connectivity,
+                ..Default::default()
+            };
+            let walk = |deadline| {
+                let opts = TourOptions { deadline, ..opts };
+                choose(candidates(&grid, &cover, start, &opts, None), None, 0.0)
+            };
+            let unlimited = walk(None);
+            let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+            assert_eq!(walk(Some(later)), unlimited, "{effort} {connectivity:?}");
+            let cut = walk(Some(std::time::Instant::now()));
+            assert_eq!(walk(Some(std::time::Instant::now())), cut);
+            assert!(
+                score(&cut).0 > score(&unlimited).0,
+                "{effort} {connectivity:?}: the search did not stop"
+            );
+            assert_eq!(cut[0], start);
+            assert!(legal(&grid, &cut, connectivity));
+            assert!(grid.free_cells().all(|c| cut.contains(&c)));
+        }
+    }
+}

@@ -25,7 +25,7 @@ impl Planner for Best {
     }
 
     fn description(&self) -> &'static str {
-        "best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, 2-opt, Or-opt, iterated local search), never longer than paper; honours turn_weight and effort"
+        "best of several legal walks (exact tree walk, greedy cover walks, geodesic row/column sweeps, 2-opt, Or-opt, iterated local search), never longer than paper; honours turn_weight, effort and max_seconds"
     }
 
     fn plan(&self, grid: &Grid, start: Cell, opts: &PlanOptions) -> Result<Plan, PlanError> {
@@ -62,6 +62,7 @@ impl Best {
         opts: &PlanOptions,
     ) -> Result<Plan, PlanError> {
         check_start(grid, start)?;
+        let deadline = opts.deadline(Instant::now())?;
         // the paper's plan first: the floor, and its segments and unreachable cells are
         // ours too
         let t0 = Instant::now();
@@ -90,13 +91,17 @@ impl Best {
 
         let t1 = Instant::now();
         let reference = reference_of(&paper_path.cells);
-        let tour = tour_options(opts);
+        let tour = TourOptions {
+            deadline,
+            ..tour_options(opts)
+        };
         let cover = Coverage {
             reach: &reach,
             targets,
             hint,
         };
         let mut walks = candidates(grid, &cover, start, &tour, Some(reference));
+        let time_limit_reached = deadline.is_some_and(|d| Instant::now() >= d);
         // choose reads only the length and turns; the paper's walk itself joins the
         // candidates (moved, so the reference no longer borrows it)
         let reference = Reference {
@@ -126,6 +131,7 @@ impl Best {
                 decompose: decompose_time,
                 sequence: sequence_time,
                 transitions,
+                time_limit_reached,
             },
             zones: Default::default(),
         })
@@ -140,6 +146,7 @@ fn tour_options(opts: &PlanOptions) -> TourOptions {
         effort: opts.effort,
         turn_weight: opts.turn_weight,
         end: opts.end,
+        deadline: None,
     }
 }
 

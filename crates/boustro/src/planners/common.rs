@@ -78,6 +78,7 @@ impl Prepared {
                 decompose: self.decompose_time,
                 sequence: sequence_time,
                 transitions,
+                time_limit_reached: false,
             },
             zones: Default::default(),
         })

@@ -162,6 +162,11 @@ class Plan:
     def options(self) -> Dict[str, Any]:
         """The options the plan was made with, as the JSON's ``options``."""
     @property
+    def time_limit_reached(self) -> bool:
+        """Whether ``max_seconds`` cut the search short (the walk then depends on the
+        machine's speed); ``False`` without a limit.
+        """
+    @property
     def shape(self) -> Tuple[int, int]:
         """``(rows, cols)`` of the grid planned on."""
     @property
@@ -331,6 +336,7 @@ def plan(
     heuristic: str = "euclidean",
     effort: str = "normal",
     turn_weight: float = 0.0,
+    max_seconds: Optional[float] = None,
     end: Optional[Cell] = None,
     region: Optional[ZoneLike] = None,
     keepout: Optional[Union[ZoneLike, Sequence[ZoneLike]]] = None,
@@ -366,6 +372,11 @@ def plan(
     turn_weight : float
         For ``best``: the cost of one turn in cell lengths (``length + W x turns``), at
         least 0; 0 keeps the shortest walk.
+    max_seconds : float, optional
+        For ``best``: stop the search after this many seconds and keep the shortest walk
+        found by then (at least 0). Opt-in: a search cut short depends on the machine's
+        speed, so the same input may give another walk; ``Plan.time_limit_reached`` says
+        whether it was. Default: no limit.
     end : (row, col) or "ROW,COL", optional
         A cell the walk must end in (a dock).
     region : numpy.ndarray or path, optional

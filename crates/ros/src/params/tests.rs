@@ -236,6 +236,8 @@ fn every_parameter_sets_its_option() {
             "-p",
             "effort:=fast",
             "-p",
+            "max_seconds:=2.5",
+            "-p",
             "connectivity:=4",
             "-p",
             "waypoints:=turns",
@@ -273,6 +275,7 @@ fn every_parameter_sets_its_option() {
                 effort: Effort::Fast,
                 connectivity: Connectivity::Four,
                 waypoints: WaypointMode::Turns,
+                max_seconds: Some(2.5),
             },
             unknown: UnknownCells::Free,
             occupied_thresh: 0.7,
@@ -286,7 +289,7 @@ fn every_parameter_sets_its_option() {
         }
     );
     // every name of PARAMETERS is one of them
-    assert_eq!(PARAMETERS.len(), 16);
+    assert_eq!(PARAMETERS.len(), 17);
     // an integer for a double, 0 for "none", a string for connectivity
     let mut s = Settings::default();
     s.apply(&rule("tool_size", ParamValue::Integer(1))).unwrap();
@@ -297,6 +300,17 @@ fn every_parameter_sets_its_option() {
     s.apply(&rule("connectivity", ParamValue::String("4".into())))
         .unwrap();
     assert_eq!(s.plan.connectivity, Connectivity::Four);
+    // 0 seconds is no limit; a negative limit is refused
+    s.apply(&rule("max_seconds", ParamValue::Integer(3)))
+        .unwrap();
+    assert_eq!(s.plan.max_seconds, Some(3.0));
+    s.apply(&rule("max_seconds", ParamValue::Double(0.0)))
+        .unwrap();
+    assert_eq!(s.plan.max_seconds, None);
+    assert!(
+        s.apply(&rule("max_seconds", ParamValue::Double(-1.0)))
+            .is_err()
+    );
 }
 
 #[test]
@@ -312,7 +326,7 @@ fn wrong_parameters_are_errors_naming_the_parameter_and_its_type() {
     );
     assert!(
         e(&["--ros-args", "-p", "tool_sise:=0.3"]).starts_with(
-            r#"--ros-args -p tool_sise:=0.3: unknown parameter "tool_sise" (expected one of: tool_size, inflate, planner, effort, connectivity, waypoints, unknown, occupied_thresh, free_thresh, max_cells, plan_on_map, map_topic, path_topic, service, initialpose_topic, use_sim_time)"#
+            r#"--ros-args -p tool_sise:=0.3: unknown parameter "tool_sise" (expected one of: tool_size, inflate, planner, effort, max_seconds, connectivity, waypoints, unknown, occupied_thresh, free_thresh, max_cells, plan_on_map, map_topic, path_topic, service, initialpose_topic, use_sim_time)"#
         )
     );
     assert_eq!(

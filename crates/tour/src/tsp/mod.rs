@@ -28,6 +28,7 @@
 
 use crate::board::{DIAGONAL, STRAIGHT};
 use std::collections::VecDeque;
+use std::time::Instant;
 
 mod metric;
 mod moves;
@@ -61,6 +62,9 @@ pub(crate) struct Params {
     pub turn: u32,
     /// Also start moves from straight links with a turn at one end (slower, fewer turns).
     pub turn_links: bool,
+    /// Stop the search at this instant (descents and kicks end there, the order as it
+    /// is then); `None` searches by work alone.
+    pub deadline: Option<Instant>,
 }
 
 impl Default for Params {
@@ -73,6 +77,7 @@ impl Default for Params {
             search_limit: 400,
             turn: 0,
             turn_links: false,
+            deadline: None,
         }
     }
 }
@@ -267,8 +272,8 @@ fn search<O: Positions>(
         rng
     };
     let mut undo: Vec<Move> = Vec::new();
-    for _ in 0..kicks {
-        if length <= floor {
+    for kick in 0..kicks {
+        if length <= floor || (kick % DEADLINE_EVERY == 0 && past(params.deadline)) {
             break;
         }
         if next() % 3 == 0 {
@@ -318,6 +323,15 @@ fn search<O: Positions>(
         length = length.saturating_add(t.kick(m, mv, &mut undo));
     }
     t.seq.to_vec()
+}
+
+/// Kicks, and links taken from a descent's work list, between two looks at the clock
+/// when there is a deadline (a look costs about as much as a few candidate moves).
+const DEADLINE_EVERY: usize = 64;
+
+/// Whether `deadline` has passed.
+fn past(deadline: Option<Instant>) -> bool {
+    deadline.is_some_and(|d| Instant::now() >= d)
 }
 
 /// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.

@@ -3,7 +3,7 @@
 //! list of wasteful links.
 
 use super::order::Positions;
-use super::{JUMP, Metric, Move, Tour, heading};
+use super::{DEADLINE_EVERY, JUMP, Metric, Move, Tour, heading, past};
 use crate::board::{DIAGONAL, STRAIGHT};
 
 impl<O: Positions> Tour<O> {
@@ -24,8 +24,8 @@ impl<O: Positions> Tour<O> {
         }
     }
 
-    /// Apply improving moves from the work list until it is empty or `max_moves` were
-    /// made; returns the summed change of the objective (negative), logging the inverse
+    /// Apply improving moves from the work list until it is empty, `max_moves` were
+    /// made or the deadline has passed; returns the summed change of the objective (negative), logging the inverse
     /// of every move into `undo` if given.
     pub(super) fn descend(
         &mut self,
@@ -35,9 +35,16 @@ impl<O: Positions> Tour<O> {
     ) -> i64 {
         let mut total = 0i64;
         let mut moves = 0usize;
+        let mut taken = 0usize;
         let n = self.n();
         while let Some(a) = self.queue.pop_front() {
             self.queued[a as usize] = false;
+            taken += 1;
+            // (at the first link too: a descent begun after the deadline makes no move)
+            if taken % DEADLINE_EVERY == 1 && past(self.params.deadline) {
+                self.clear_queue();
+                break;
+            }
             let Some(i) = self.pos(a) else { continue };
             if i + 1 >= n || !self.wasteful(m, i) {
                 continue;

@@ -358,3 +358,53 @@ fn or_3opt_moves_a_long_stretch_where_or_opt_is_stuck() {
     improve(&mut m, &mut seq, false, &with, 0);
     assert_eq!(seq, (0..16).collect::<Vec<u32>>());
 }
+
+/// A passed deadline leaves an order as it is (the descent stops at its first link,
+/// the kicks before the first), a low-turn descent kept to a turn goal too; one far
+/// ahead gives the same order as none.
+#[test]
+fn a_passed_deadline_makes_no_move() {
+    let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
+    let now = std::time::Instant::now();
+    let later = now + std::time::Duration::from_secs(3600);
+    for turn in [0, 8] {
+        let params = Params {
+            turn,
+            turn_links: turn > 0,
+            ..Params::default()
+        };
+        let mut m = Metric::new(&b, &params);
+        let poor: Vec<u32> = (0..m.len() as u32).collect();
+        let run = |m: &mut Metric<'_>, deadline, kicks| {
+            let mut seq = poor.clone();
+            let params = Params { deadline, ..params };
+            improve(m, &mut seq, false, &params, kicks);
+            seq
+        };
+        for kicks in [0, 200] {
+            let unlimited = run(&mut m, None, kicks);
+            assert_ne!(unlimited, poor, "turn {turn}");
+            assert_eq!(
+                run(&mut m, Some(now), kicks),
+                poor,
+                "turn {turn} kicks {kicks}"
+            );
+            assert_eq!(run(&mut m, Some(later), kicks), unlimited, "turn {turn}");
+        }
+        if turn > 0 {
+            let mut seq = poor.clone();
+            let goal = TurnGoal {
+                below: 1,
+                mode: GoalMode::StopOnceBelow,
+                // (never asked: the order's own turns never come below 1)
+                walk_turns: &mut |_: &Metric<'_>, _: &[u32]| usize::MAX,
+            };
+            let stopped = Params {
+                deadline: Some(now),
+                ..params
+            };
+            improve_until(&mut m, &mut seq, false, &stopped, goal);
+            assert_eq!(seq, poor);
+        }
+    }
+}
