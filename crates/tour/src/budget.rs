@@ -148,6 +148,10 @@ pub(crate) fn quick(
         return;
     }
     walks.extend(finished);
+    if out_of_time(opts) {
+        // out of time before the search could begin: the greedy walks are the answer
+        return;
+    }
     let mut q = Quick {
         board,
         s,
@@ -527,6 +531,12 @@ impl Tier {
     }
 }
 
+/// Whether `opts.deadline` has passed (no search is begun then).
+fn out_of_time(opts: &TourOptions) -> bool {
+    opts.deadline
+        .is_some_and(|d| std::time::Instant::now() >= d)
+}
+
 /// [`Effort::Thorough`], the full search of [`crate::candidates`]: every construction
 /// (greedy walks with and without rooms, the hint, row and column sweeps), three turn
 /// costs, the continuations between them and the bisections where they cross the
@@ -562,6 +572,16 @@ pub(crate) fn thorough(
     let mut t_search = Search::new(t_board.free.len());
     let t_s = t_board.pos(t_start);
     let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
+    if out_of_time(opts) {
+        // out of time before the search could begin: the constructions are the answer
+        for w in rows {
+            walks.push(finish(board, w, s, opts, search, false));
+        }
+        for w in cols {
+            walks.push(finish(&t_board, w, t_s, opts, &mut t_search, true));
+        }
+        return;
+    }
 
     // (turn cost, start moves at turns too, kicks per cell, descend every construction)
     // The same candidates whatever `turn_weight` is, so that a larger weight can only

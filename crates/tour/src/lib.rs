@@ -134,7 +134,7 @@ pub struct TourOptions {
     /// with the rest. Ignored with `return_home`.
     pub end: Option<Cell>,
     /// Stop improving at this instant and return the walks found by then (opt-in; the
-    /// greedy walks and the neighbour table are always made). This gives up
+    /// greedy walks are always made, and no search begins after it). This gives up
     /// determinism: where the search is cut short, the walk depends on the machine's
     /// speed and load. `None` (the default) keeps the budget by work alone.
     pub deadline: Option<std::time::Instant>,
