@@ -338,7 +338,10 @@ fn document(
          area of the longest walk and plan the changed areas again while that shortens the \
          makespan. The budget is a count of rounds, passes and cells, never the clock: the same \
          input gives the same \
-         plan on any machine and thread count (checked below).\n"
+         plan on any machine and thread count (checked below). The one exception is opt-in: with \
+         `--max-seconds S` the team plan stops S seconds in (no balancing round begins after \
+         that, each robot's search gets the time left, and the summary says `time limit  S s: \
+         reached` when it cut the plan short).\n"
     );
     let _ = writeln!(
         d,

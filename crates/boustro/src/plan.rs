@@ -25,10 +25,11 @@ pub struct PlanOptions {
     /// at the end. Ignored with `return_home`.
     #[serde(default)]
     pub end: Option<Cell>,
-    /// A time limit on `best`'s search, in seconds from the start of each plan (each
-    /// zone's and each robot's its own): where it is reached the search stops and the
-    /// shortest walk found by then is returned ([`StageTimings::time_limit_reached`]
-    /// says so). Opt-in, and it gives up determinism: a cut search depends on the
+    /// A time limit on `best`'s search, in seconds from the start of the plan (for a
+    /// team, [`crate::team::plan_team`], from the start of the team plan: no planning
+    /// round begins after it, and each robot's plan gets the time left): where it is
+    /// reached the search stops and the shortest walk found by then is returned
+    /// ([`StageTimings::time_limit_reached`] says so). Opt-in, and it gives up determinism: a cut search depends on the
     /// machine's speed and load. `None` (the default): the budget is by work alone.
     /// The greedy walks, the paper's plan and the output are always made, so a plan may
     /// take longer than the limit.

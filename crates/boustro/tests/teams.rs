@@ -119,6 +119,46 @@ fn the_same_plan_on_every_run_and_thread_count() {
     );
 }
 
+/// `max_seconds` bounds the whole team plan: a limit reached at once still gives a
+/// clean team plan, said to be cut short, each robot's options recording the limit as
+/// given; a limit far away gives the plan without one; a negative one is an error.
+#[test]
+fn a_time_limit_cuts_the_team_plan_short_and_says_so() {
+    let grid = generate::random(40, 40, 0.2, 3);
+    let starts = spread_starts(&grid, 3, Connectivity::Eight).unwrap();
+    let with = |max_seconds| TeamOptions {
+        plan: PlanOptions {
+            max_seconds,
+            ..PlanOptions::default()
+        },
+        ..TeamOptions::default()
+    };
+    let walks = |t: &TeamPlan| {
+        t.robots
+            .iter()
+            .map(|p| p.path.cells.clone())
+            .collect::<Vec<_>>()
+    };
+    let full = plan_team(&grid, &starts, &with(None)).unwrap();
+    assert!(!full.timings.time_limit_reached);
+    let far = plan_team(&grid, &starts, &with(Some(3600.0))).unwrap();
+    assert_eq!(walks(&far), walks(&full));
+    assert!(!far.timings.time_limit_reached);
+    let cut = plan_team(&grid, &starts, &with(Some(0.0))).unwrap();
+    check(&grid, &cut);
+    assert!(cut.timings.time_limit_reached);
+    assert_eq!(cut.rounds, 1, "no round after the first");
+    assert!(
+        cut.robots
+            .iter()
+            .all(|p| p.options.max_seconds == Some(0.0))
+    );
+    assert!(matches!(
+        plan_team(&grid, &starts, &with(Some(-1.0))),
+        Err(TeamError::Options(PlanError::BadTimeLimit { .. }))
+    ));
+}
+
 #[test]
 fn one_robot_plans_as_the_single_robot_planner() {
     for grid in [

@@ -163,8 +163,9 @@ pub(crate) struct PlanningArgs {
     /// turn costs, row and column sweeps, many kicks) at any size (slow on big maps).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     pub effort: Effort,
-    /// For `--planner best`: stop the search after S seconds of each plan (each zone's
-    /// and robot's its own) and keep the shortest walk found by then. Opt-in: a search
+    /// For `--planner best`: stop the search S seconds into the plan (with --robots,
+    /// into the team plan: no balancing round begins after it) and keep the shortest
+    /// walk found by then. Opt-in: a search
     /// cut short depends on the machine's speed, so the same input may give another
     /// walk; the summary says when the limit was reached. Default: no limit (the
     /// budget is by work alone).

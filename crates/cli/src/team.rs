@@ -319,6 +319,23 @@ fn print_summary(
             ""
         }
     );
+    if let Some(limit) = team.options.plan.max_seconds {
+        let cut = team
+            .robots
+            .iter()
+            .filter(|p| p.timings.time_limit_reached)
+            .count();
+        out!(
+            "time limit  {limit} s: {}",
+            if team.timings.time_limit_reached {
+                format!(
+                    "reached, the plan was cut short ({cut} of {k} walks' searches; another run may give other walks)"
+                )
+            } else {
+                "not reached (the search ran its full budget)".to_string()
+            }
+        );
+    }
     let meta = prepared.meta();
     let longest = (0..k).max_by(|&a, &b| {
         team.robots[a]

@@ -288,3 +288,26 @@ fn the_readme_team_example_is_the_binarys_output() {
         "README.md's team example is stale: paste the output above"
     );
 }
+
+/// `--robots K --max-seconds S`: the summary says whether the limit cut the team plan.
+#[test]
+fn a_time_limit_on_a_team_is_reported() {
+    let o = boustro(&["plan", "maps/h3.map", "--robots", "3", "--max-seconds", "0"]);
+    assert_ok(&o);
+    let out = stdout(&o);
+    assert!(
+        out.contains("time limit  0 s: reached, the plan was cut short"),
+        "{out}"
+    );
+    assert!(out.contains("validator   valid"), "{out}");
+    let o = boustro(&[
+        "plan",
+        "maps/h3.map",
+        "--robots",
+        "3",
+        "--max-seconds",
+        "3600",
+    ]);
+    assert_ok(&o);
+    assert!(stdout(&o).contains("time limit  3600 s: not reached"));
+}

@@ -25,7 +25,9 @@
 //!    the map (or 20 000 cells).
 //!
 //! Budgets are counts of rounds, passes and cells, never the clock, so the same input
-//! gives the same plan on any machine and any number of threads.
+//! gives the same plan on any machine and any number of threads; unless
+//! [`PlanOptions::max_seconds`] is given (opt-in): then it counts from the start of the
+//! team plan, no round begins after it and each area's plan gets the time left.
 //!
 //! Robots are planned apart: two may stand on one cell at one step. The validator
 //! ([`crate::metrics::validate_team`]) counts these vertex conflicts; avoiding them
@@ -194,6 +196,10 @@ pub struct TeamTimings {
     pub split: Duration,
     /// Planning the areas (every round).
     pub plan: Duration,
+    /// Whether [`PlanOptions::max_seconds`] cut the team plan short: a round not begun
+    /// or a robot's search stopped (the plan then depends on the machine's speed).
+    #[serde(default)]
+    pub time_limit_reached: bool,
 }
 
 /// A plan for a team: one walk per robot, the areas, the bound.
@@ -312,12 +318,20 @@ pub fn spread_starts(grid: &Grid, k: usize, conn: Connectivity) -> Result<Vec<Ce
 /// See the module documentation for an example.
 pub fn plan_team(grid: &Grid, starts: &[Cell], opts: &TeamOptions) -> Result<TeamPlan, TeamError> {
     check(grid, starts, opts)?;
+    let deadline = opts
+        .plan
+        .deadline(Instant::now())
+        .map_err(TeamError::Options)?;
     let k = starts.len();
-    let (mut run, split, depth) = TeamRun::new(grid, starts, opts);
+    let (mut run, split, depth) = TeamRun::new(grid, starts, opts, deadline);
     // first balanced with quick plans (greedy walks, about linear time), then planned
     // at the effort asked for, the longest walk's area shrunk round by round
     let (split, depth) = if opts.plan.effort != Effort::Fast && k > 1 {
-        let (s, d, _) = run.balanced(split, depth, Effort::Fast, QUICK_ROUNDS, false)?;
+        let (s, d, quick) = run.balanced(split, depth, Effort::Fast, QUICK_ROUNDS, false)?;
+        if run.timings.time_limit_reached {
+            // out of time already: the quick plans are the answer
+            return Ok(run.finish(s, quick));
+        }
         (s, d)
     } else {
         (split, depth)
@@ -349,11 +363,19 @@ struct TeamRun<'a> {
     replan_budget: usize,
     rounds: u32,
     timings: TeamTimings,
+    /// When [`PlanOptions::max_seconds`] from the start of the team plan runs out: the
+    /// rounds stop there and each area's plan gets what is left.
+    deadline: Option<Instant>,
 }
 
 impl<'a> TeamRun<'a> {
     /// The run's context, with the first split (from the chosen seeds) and its depths.
-    fn new(grid: &'a Grid, starts: &'a [Cell], opts: &'a TeamOptions) -> (Self, Split, Vec<u32>) {
+    fn new(
+        grid: &'a Grid,
+        starts: &'a [Cell],
+        opts: &'a TeamOptions,
+        deadline: Option<Instant>,
+    ) -> (Self, Split, Vec<u32>) {
         let zones = Zones {
             keepout: opts.keepout.clone(),
             ..Zones::default()
@@ -384,6 +406,7 @@ impl<'a> TeamRun<'a> {
             replan_budget,
             rounds: 0,
             timings,
+            deadline,
         };
         (run, split, depth)
     }
@@ -405,9 +428,14 @@ impl<'a> TeamRun<'a> {
         old: Option<(&Split, &[Plan])>,
         effort: Effort,
     ) -> Result<Vec<Plan>, TeamError> {
+        // each plan gets the time left of the team's limit
+        let left = self
+            .deadline
+            .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64());
         let at = TeamOptions {
             plan: PlanOptions {
                 effort,
+                max_seconds: left,
                 ..self.opts.plan.clone()
             },
             ..self.opts.clone()
@@ -421,8 +449,11 @@ impl<'a> TeamRun<'a> {
                 }
                 let start = self.starts[i];
                 let whole = split.sizes[i] == self.part_size(start);
-                plan_area(self.grid, split, i, start, whole, &at, &self.segments)
-                    .map_err(|source| TeamError::Plan { robot: i, source })
+                let mut plan = plan_area(self.grid, split, i, start, whole, &at, &self.segments)
+                    .map_err(|source| TeamError::Plan { robot: i, source })?;
+                // (the options as given, not the time that was left)
+                plan.options.max_seconds = self.opts.plan.max_seconds;
+                Ok(plan)
             })
             .collect()
     }
@@ -453,6 +484,10 @@ impl<'a> TeamRun<'a> {
         let mut moves = usize::MAX;
         for _ in 1..max {
             if k < 2 || (targeted && replanned >= self.replan_budget) {
+                break;
+            }
+            if self.deadline.is_some_and(|d| Instant::now() >= d) {
+                self.timings.time_limit_reached = true;
                 break;
             }
             let (s, d, moved) = self.rebalance(&best, moves, targeted);
@@ -528,6 +563,8 @@ impl<'a> TeamRun<'a> {
             .map(|i| grid.cell(i))
             .collect();
         let bound = team_lower_bound(grid, self.starts, opts.plan.connectivity, &opts.rules());
+        let mut timings = self.timings;
+        timings.time_limit_reached |= plans.iter().any(|p| p.timings.time_limit_reached);
         TeamPlan {
             seeds: self.seeds,
             robots: plans,
@@ -536,7 +573,7 @@ impl<'a> TeamRun<'a> {
             bound,
             options: opts.clone(),
             rounds: self.rounds,
-            timings: self.timings,
+            timings,
         }
     }
 }
