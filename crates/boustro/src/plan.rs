@@ -50,17 +50,23 @@ impl PlanOptions {
     /// assert_eq!(PlanOptions::default().deadline(now), Ok(None));
     /// let bad = PlanOptions { max_seconds: Some(-1.0), ..o };
     /// assert!(bad.deadline(now).is_err());
+    /// // a limit too long to count is none
+    /// let never = PlanOptions { max_seconds: Some(1e300), ..o };
+    /// assert_eq!(never.deadline(now), Ok(None));
     /// ```
     pub fn deadline(&self, start: Instant) -> Result<Option<Instant>, PlanError> {
         let Some(seconds) = self.max_seconds else {
             return Ok(None);
         };
-        let bad = || PlanError::BadTimeLimit {
-            seconds: seconds.to_string(),
-        };
-        let limit = Duration::try_from_secs_f64(seconds).map_err(|_| bad())?;
-        // (a limit too far to add is no limit)
-        Ok(start.checked_add(limit))
+        if seconds.is_nan() || seconds < 0.0 {
+            return Err(PlanError::BadTimeLimit {
+                seconds: seconds.to_string(),
+            });
+        }
+        // (a limit too long to count or to add to the clock is no limit)
+        Ok(Duration::try_from_secs_f64(seconds)
+            .ok()
+            .and_then(|limit| start.checked_add(limit)))
     }
 
     /// Where the walk must end, if anywhere: the start with `return_home`, else `end`.
@@ -189,9 +195,7 @@ pub enum PlanError {
         cells: usize,
     },
     /// [`PlanOptions::max_seconds`] is negative or not a number.
-    #[error(
-        "time limit {seconds} is not a number of seconds of at least 0 (expected, for example, 2.5)"
-    )]
+    #[error("time limit {seconds}: expected a number of seconds of at least 0 (for example 2.5)")]
     BadTimeLimit {
         /// The limit asked for, as written.
         seconds: String,

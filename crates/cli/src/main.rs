@@ -672,7 +672,7 @@ pub(crate) fn print_summary(
             if plan.timings.time_limit_reached {
                 "reached, the search was cut short (another run may give another walk)"
             } else {
-                "not reached (the search ran its full budget)"
+                "not reached (nothing was cut short)"
             }
         );
     }

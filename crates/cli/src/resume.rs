@@ -53,7 +53,8 @@ pub struct ResumeArgs {
     #[arg(long, value_parser = crate::parse_effort)]
     pub effort: Option<Effort>,
     /// A time limit on `best`'s search in seconds (as `boustro plan --max-seconds`;
-    /// default: the plan's own, usually none).
+    /// default: none; a limit the plan was made with is not reused, since it is about
+    /// that run's time).
     #[arg(long, value_name = "S", value_parser = crate::parse_seconds, allow_negative_numbers = true)]
     pub max_seconds: Option<f64>,
     /// Write the new plan as JSON.
@@ -240,8 +241,8 @@ fn where_now(
     })
 }
 
-/// The plan's options, its way home now a way to its start, `--effort` and
-/// `--max-seconds`.
+/// The plan's options, its way home now a way to its start, `--effort`, and this
+/// run's `--max-seconds` (not the plan's).
 fn options(args: &ResumeArgs, doc: &PlanDocument) -> PlanOptions {
     let mut opts: PlanOptions = doc.options.clone();
     if opts.return_home {
@@ -251,9 +252,7 @@ fn options(args: &ResumeArgs, doc: &PlanDocument) -> PlanOptions {
     if let Some(e) = args.effort {
         opts.effort = e;
     }
-    if let Some(s) = args.max_seconds {
-        opts.max_seconds = Some(s);
-    }
+    opts.max_seconds = args.max_seconds;
     opts
 }
 

@@ -332,7 +332,7 @@ fn print_summary(
                     "reached, the plan was cut short ({cut} of {k} walks' searches; another run may give other walks)"
                 )
             } else {
-                "not reached (the search ran its full budget)".to_string()
+                "not reached (nothing was cut short)".to_string()
             }
         );
     }

@@ -432,6 +432,8 @@ fn max_seconds_cuts_the_search_short_and_says_so() {
     assert!(!stdout(&o).contains("time limit"));
     let (cut, full) = (read_json(&cut), read_json(&full));
     assert_eq!(cut["options"]["max_seconds"], 0.0);
+    assert_eq!(cut["time_limit_reached"], true);
+    assert!(full.get("time_limit_reached").is_none());
     assert!(
         full["options"].get("max_seconds").is_none(),
         "{}",

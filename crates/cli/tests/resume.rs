@@ -258,3 +258,30 @@ fn covered_masks_say_what_is_done_and_may_mark_nothing() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(stderr(&o).trim().lines().count(), 1, "{}", stderr(&o));
 }
+
+/// A time limit belongs to the run, not to the plan: `resume` does not reuse the one the
+/// plan was made with, and takes its own `--max-seconds`.
+#[test]
+fn resume_takes_its_own_time_limit_not_the_plans() {
+    let d = tempdir("limit");
+    let map = d.join("h3.map");
+    std::fs::copy(common::repo().join("maps/h3.map"), &map).unwrap();
+    let (plan, rest) = (d.join("plan.json"), d.join("rest.json"));
+    let o = boustro(&["plan", s(&map), "--max-seconds", "0", "--json", s(&plan)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(json(&plan)["options"]["max_seconds"], 0.0);
+    let resume = |extra: &[&str]| {
+        let mut args = vec!["resume", s(&plan), "--done", "100", "--json", s(&rest)];
+        args.extend_from_slice(extra);
+        let o = boustro(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (stdout(&o), json(&rest))
+    };
+    let (out, doc) = resume(&[]);
+    assert!(!out.contains("time limit"), "{out}");
+    assert!(doc["options"].get("max_seconds").is_none());
+    assert!(out.contains("validator   valid"), "{out}");
+    let (out, doc) = resume(&["--max-seconds", "0"]);
+    assert!(out.contains("time limit  0 s: reached"), "{out}");
+    assert_eq!(doc["time_limit_reached"], true);
+}

@@ -95,10 +95,10 @@ struct Args {
     /// fast, normal or thorough (requests may give their own).
     #[arg(long, default_value = "normal", value_parser = parse_effort)]
     effort: Effort,
-    /// A time limit on the search of each request, seconds (`best`; 0: no limit). Opt-in:
+    /// A time limit on the search of each request, seconds (`best`; default: none). Opt-in:
     /// a search cut short depends on the machine's speed; the reply's message says when.
-    #[arg(long, value_name = "S", default_value_t = 0.0, value_parser = parse_seconds)]
-    max_seconds: f64,
+    #[arg(long, value_name = "S", value_parser = parse_seconds)]
+    max_seconds: Option<f64>,
     /// Neighbourhood.
     #[arg(long, value_enum, default_value = "8")]
     connectivity: Conn,
@@ -136,7 +136,7 @@ fn parse_seconds(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(s) if s.is_finite() && s >= 0.0 => Ok(s),
         _ => Err(format!(
-            "expected a number of seconds of at least 0 (for example 2.5; 0: no limit), found {text:?}"
+            "expected a number of seconds of at least 0 (for example 2.5), found {text:?}"
         )),
     }
 }
@@ -158,7 +158,7 @@ impl Args {
                     WaypointsArg::All => WaypointMode::All,
                     WaypointsArg::Turns => WaypointMode::Turns,
                 },
-                max_seconds: Some(self.max_seconds).filter(|&s| s != 0.0),
+                max_seconds: self.max_seconds,
             },
             unknown: match self.unknown {
                 UnknownArg::Obstacle => UnknownCells::Obstacle,

@@ -49,7 +49,7 @@ pub const PARAMETERS: &[(&str, &str)] = &[
     ("inflate", "a double, metres (0: none)"),
     ("planner", "a planner's name"),
     ("effort", "fast, normal or thorough"),
-    ("max_seconds", "a double, seconds (0: no limit)"),
+    ("max_seconds", "a double, seconds, at least 0"),
     ("connectivity", "the integer 4 or 8"),
     ("waypoints", "all or turns"),
     ("unknown", "obstacle or free"),
@@ -911,7 +911,7 @@ impl Settings {
                 if v < 0.0 {
                     return Err(wrong(expected.to_string()));
                 }
-                self.plan.max_seconds = Some(v).filter(|&v| v != 0.0);
+                self.plan.max_seconds = Some(v);
             }
             "connectivity" => {
                 self.plan.connectivity = match &p.value {

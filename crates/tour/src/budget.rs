@@ -61,15 +61,27 @@ pub(crate) fn fast(
         }
     }
     if let Some(h) = hint {
-        let mut seq = first_visits(board, &h);
-        if let Some(e) = opts.end.filter(|_| !opts.return_home) {
-            let e = board.pos(e);
-            seq.retain(|&p| p != e);
-            seq.push(e);
-        }
-        let w = expand(board, &seq, search);
-        walks.push(finish(board, w, s, opts, search, false));
+        walks.push(hint_candidate(board, &h, s, opts, search));
     }
+}
+
+/// The walk through the first-visit order `hint` (which may jump), its shortest paths
+/// filled in, ending at the fixed end if there is one.
+fn hint_candidate(
+    board: &Board,
+    hint: &[usize],
+    s: usize,
+    opts: &TourOptions,
+    search: &mut Search,
+) -> Vec<Cell> {
+    let mut seq = first_visits(board, hint);
+    if let Some(e) = opts.end.filter(|_| !opts.return_home) {
+        let e = board.pos(e);
+        seq.retain(|&p| p != e);
+        seq.push(e);
+    }
+    let w = expand(board, &seq, search);
+    finish(board, w, s, opts, search, false)
 }
 
 /// The default budget ([`Effort::Normal`]), by the number of reachable cells `n`: the
@@ -277,6 +289,10 @@ impl Quick<'_> {
         search: &mut Search,
         walks: &mut Vec<Vec<Cell>>,
     ) {
+        if out_of_time(self.opts) {
+            walks.push(shortest);
+            return;
+        }
         let small = self.board.targets <= QUICK_KICKS_UPTO;
         let plain =
             (small && (reference.is_none() || self.opts.turn_weight > 0.0)).then(|| ids.clone());
@@ -531,10 +547,9 @@ impl Tier {
     }
 }
 
-/// Whether `opts.deadline` has passed (no search is begun then).
+/// Whether `opts.deadline` has passed (no further step of the search begins then).
 fn out_of_time(opts: &TourOptions) -> bool {
-    opts.deadline
-        .is_some_and(|d| std::time::Instant::now() >= d)
+    crate::past(opts.deadline)
 }
 
 /// [`Effort::Thorough`], the full search of [`crate::candidates`]: every construction
@@ -562,6 +577,7 @@ pub(crate) fn thorough(
         .filter_map(|&k| greedy::walk(board, s, k, rooms.as_ref(), search))
         .collect();
     // (not last: the last row walk is also a low-turn fallback as it is)
+    let hint_at = hint.is_some().then_some(rows.len());
     rows.extend(hint);
     rows.push(sweep::walk(board, s, search));
     let t_grid = grid.transposed();
@@ -574,8 +590,13 @@ pub(crate) fn thorough(
     let cols: Vec<Vec<usize>> = vec![sweep::walk(&t_board, t_s, &mut t_search)];
     if out_of_time(opts) {
         // out of time before the search could begin: the constructions are the answer
-        for w in rows {
-            walks.push(finish(board, w, s, opts, search, false));
+        // (the hint is an order that may jump: its walk fills the jumps in)
+        for (k, w) in rows.into_iter().enumerate() {
+            walks.push(if Some(k) == hint_at {
+                hint_candidate(board, &w, s, opts, search)
+            } else {
+                finish(board, w, s, opts, search, false)
+            });
         }
         for w in cols {
             walks.push(finish(&t_board, w, t_s, opts, &mut t_search, true));
@@ -604,6 +625,9 @@ pub(crate) fn thorough(
     // the length variant's order, for the continuation below
     let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
     for &(turn, turn_links, per_cell, descend_all) in &variants {
+        if out_of_time(opts) {
+            break;
+        }
         let params = if turn_links {
             base.low_turn(turn)
         } else {
@@ -658,6 +682,9 @@ pub(crate) fn thorough(
         let first = walks.get(from).map(|w| score(w).1 < paper_turns);
         let mut last: Option<(u32, Vec<u32>, bool)> = first.map(|f| (from_turn, ids.clone(), f));
         for &(turn, per_cell) in steps {
+            if out_of_time(opts) {
+                break;
+            }
             let params = base.low_turn(turn);
             let kicks = kicks_for(b.targets, per_cell);
             tsp::improve(m, &mut ids, closed, &params, kicks);
@@ -675,6 +702,9 @@ pub(crate) fn thorough(
                     (turn, ids.clone(), t0)
                 };
                 for _ in 0..BISECTIONS {
+                    if out_of_time(opts) {
+                        break;
+                    }
                     let c = c_few.midpoint(c_more);
                     if c == c_few || c == c_more {
                         break;

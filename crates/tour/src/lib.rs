@@ -47,6 +47,8 @@ use board::{Board, Search};
 use boustro_grid::components::reachable;
 use boustro_grid::{Cell, Connectivity, Grid};
 use budget::Tier;
+use std::cell::Cell as Flag;
+use std::time::Instant;
 use walks::{finish, hint_walk};
 
 /// How much work the engine spends improving its walks: a budget by kind of work and
@@ -137,7 +139,7 @@ pub struct TourOptions {
     /// greedy walks are always made, and no search begins after it). This gives up
     /// determinism: where the search is cut short, the walk depends on the machine's
     /// speed and load. `None` (the default) keeps the budget by work alone.
-    pub deadline: Option<std::time::Instant>,
+    pub deadline: Option<Instant>,
 }
 
 impl Default for TourOptions {
@@ -245,6 +247,21 @@ pub struct Reference<'a> {
     pub walk: &'a [Cell],
 }
 
+thread_local! {
+    /// Whether a look at [`TourOptions::deadline`] found it passed during this thread's
+    /// current [`candidates_within`] (which runs on one thread, and resets it).
+    static CUT_SHORT: Flag<bool> = const { Flag::new(false) };
+}
+
+/// Whether `deadline` has passed; if so, the current search counts as cut short.
+pub(crate) fn past(deadline: Option<Instant>) -> bool {
+    let passed = deadline.is_some_and(|d| Instant::now() >= d);
+    if passed {
+        CUT_SHORT.with(|c| c.set(true));
+    }
+    passed
+}
+
 /// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
 /// walk with fewer turns than the paper's may be and still be preferred.
 const TURN_SLACK: f64 = 0.05;
@@ -283,6 +300,46 @@ const TURN_SLACK: f64 = 0.05;
 /// assert!(walks.iter().all(|w| w[0] == start && grid.free_cells().all(|c| w.contains(&c))));
 /// ```
 pub fn candidates(
+    grid: &Grid,
+    cover: &Coverage<'_>,
+    start: Cell,
+    opts: &TourOptions,
+    reference: Option<Reference<'_>>,
+) -> Vec<Vec<Cell>> {
+    candidates_within(grid, cover, start, opts, reference).0
+}
+
+/// [`candidates`], and whether [`TourOptions::deadline`] cut any of the work short
+/// (`false`: the same walks as without a deadline).
+///
+/// ```
+/// use boustro_grid::{Cell, Grid, components::reachable};
+/// use boustro_tour::{Coverage, TourOptions, candidates_within};
+/// let grid = Grid::from_ascii("......\n.#..#.\n......").unwrap();
+/// let start = Cell::new(0, 0);
+/// let reach = reachable(&grid, start);
+/// let cover = Coverage::all(&reach);
+/// let now = std::time::Instant::now();
+/// let late = TourOptions { deadline: Some(now), ..TourOptions::default() };
+/// let (walks, cut) = candidates_within(&grid, &cover, start, &late, None);
+/// assert!(cut && !walks.is_empty());
+/// let (_, cut) = candidates_within(&grid, &cover, start, &TourOptions::default(), None);
+/// assert!(!cut);
+/// ```
+pub fn candidates_within(
+    grid: &Grid,
+    cover: &Coverage<'_>,
+    start: Cell,
+    opts: &TourOptions,
+    reference: Option<Reference<'_>>,
+) -> (Vec<Vec<Cell>>, bool) {
+    CUT_SHORT.with(|c| c.set(false));
+    let walks = search_candidates(grid, cover, start, opts, reference);
+    (walks, CUT_SHORT.with(|c| c.replace(false)))
+}
+
+/// The work of [`candidates_within`].
+fn search_candidates(
     grid: &Grid,
     cover: &Coverage<'_>,
     start: Cell,

@@ -212,38 +212,56 @@ fn a_walk_of_straight_steps_is_taken_as_it_is_when_it_beats_the_reference() {
     }
 }
 
-/// A deadline that has passed stops every descent and kick before its first move, so
-/// the walks are the constructions' own (longer than the searched walk, still complete
-/// and legal), the same on every run; a deadline far ahead changes nothing.
+/// A deadline that has passed stops the search before its first move, so the walks are
+/// the constructions' own (longer than the searched walk, every one complete and legal,
+/// a hint's jumps filled in), the same on every run, and said to be cut short; a
+/// deadline far ahead changes nothing and cuts nothing; the greedy walks alone
+/// (`fast`) are never cut.
 #[test]
 fn a_passed_deadline_stops_the_search_and_a_far_one_changes_nothing() {
     let grid = map();
     let start = Cell::new(7, 0);
     let reach = reachable(&grid, start);
-    let cover = Coverage::all(&reach);
-    for effort in [Effort::Normal, Effort::Thorough] {
-        for connectivity in [Connectivity::Four, Connectivity::Eight] {
-            let opts = TourOptions {
-                effort,
-                connectivity,
-                ..Default::default()
-            };
-            let walk = |deadline| {
-                let opts = TourOptions { deadline, ..opts };
-                choose(candidates(&grid, &cover, start, &opts, None), None, 0.0)
-            };
-            let unlimited = walk(None);
-            let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
-            assert_eq!(walk(Some(later)), unlimited, "{effort} {connectivity:?}");
-            let cut = walk(Some(std::time::Instant::now()));
-            assert_eq!(walk(Some(std::time::Instant::now())), cut);
-            assert!(
-                score(&cut).0 > score(&unlimited).0,
-                "{effort} {connectivity:?}: the search did not stop"
-            );
-            assert_eq!(cut[0], start);
-            assert!(legal(&grid, &cut, connectivity));
-            assert!(grid.free_cells().all(|c| cut.contains(&c)));
+    // a first-visit order that jumps: column by column
+    let mut hint: Vec<Cell> = grid.free_cells().collect();
+    hint.sort_by_key(|c| (c.col, c.row));
+    for hint in [None, Some(&hint[..])] {
+        let cover = Coverage {
+            hint,
+            ..Coverage::all(&reach)
+        };
+        for effort in Effort::ALL {
+            for connectivity in [Connectivity::Four, Connectivity::Eight] {
+                let opts = TourOptions {
+                    effort,
+                    connectivity,
+                    ..Default::default()
+                };
+                let run = |deadline| {
+                    let opts = TourOptions { deadline, ..opts };
+                    let (walks, cut) = candidates_within(&grid, &cover, start, &opts, None);
+                    for w in &walks {
+                        assert_eq!(w[0], start);
+                        assert!(legal(&grid, w, connectivity), "{effort} {connectivity:?}");
+                        assert!(grid.free_cells().all(|c| w.contains(&c)));
+                    }
+                    (choose(walks, None, 0.0), cut)
+                };
+                let (unlimited, cut) = run(None);
+                assert!(!cut);
+                let later = std::time::Instant::now() + std::time::Duration::from_secs(3600);
+                assert_eq!(run(Some(later)), (unlimited.clone(), false));
+                let now = std::time::Instant::now();
+                let (walk, cut) = run(Some(now));
+                assert_eq!(run(Some(std::time::Instant::now())), (walk.clone(), cut));
+                let what = format!("{effort} {connectivity:?} hint {}", hint.is_some());
+                if effort == Effort::Fast {
+                    assert_eq!((&walk, cut), (&unlimited, false), "{what}");
+                } else {
+                    assert!(cut, "{what}");
+                    assert!(score(&walk).0 > score(&unlimited).0, "{what}: not stopped");
+                }
+            }
         }
     }
 }

@@ -169,6 +169,10 @@ pub struct PlanDocument {
     /// weight, effort), so that it can be made again.
     #[serde(default)]
     pub options: PlanOptions,
+    /// Whether `options.max_seconds` cut the search short (the plan then depends on the
+    /// machine's speed); present only when it did.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub time_limit_reached: bool,
     /// The walk: `[row, col]` cells, each consecutive pair one step.
     pub path: Vec<Cell>,
     /// The cover waypoints of `path` (first visits of cells to cover) as runs
@@ -241,6 +245,7 @@ impl PlanDocument {
             planner: plan.planner.clone(),
             connectivity: plan.path.connectivity.degree(),
             options: plan.options.clone(),
+            time_limit_reached: plan.timings.time_limit_reached,
             path: plan.path.cells.clone(),
             cover: runs(&plan.cover_flags(grid)),
             map_hash: map_hash(grid),

@@ -69,6 +69,9 @@ pub struct TeamDocument {
     pub planner: String,
     /// Each robot's planning options.
     pub options: PlanOptions,
+    /// Whether `options.max_seconds` cut the team plan short; present only when it did.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub time_limit_reached: bool,
     /// A hash of the planned grid ([`map_hash`]).
     pub map_hash: String,
     /// The map file, absolute (written by the command line).
@@ -166,6 +169,7 @@ impl TeamDocument {
             connectivity: team.options.plan.connectivity.degree(),
             planner: team.options.planner.clone(),
             options: team.options.plan.clone(),
+            time_limit_reached: team.timings.time_limit_reached,
             map_hash: map_hash(grid),
             map_file: None,
             makespan,

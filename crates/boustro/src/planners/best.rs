@@ -12,7 +12,7 @@ use boustro_grid::components::reachable;
 use boustro_grid::path::{CoveragePath, LegKind, TransitionKind};
 use boustro_grid::{Cell, Grid};
 use boustro_sequence::Order;
-use boustro_tour::{Coverage, Reference, TourOptions, candidates, choose, score};
+use boustro_tour::{Coverage, Reference, TourOptions, candidates_within, choose, score};
 use std::time::Instant;
 
 /// The best planner of the project (see the module documentation).
@@ -91,17 +91,14 @@ impl Best {
 
         let t1 = Instant::now();
         let reference = reference_of(&paper_path.cells);
-        let tour = TourOptions {
-            deadline,
-            ..tour_options(opts)
-        };
+        let tour = tour_options(opts, deadline);
         let cover = Coverage {
             reach: &reach,
             targets,
             hint,
         };
-        let mut walks = candidates(grid, &cover, start, &tour, Some(reference));
-        let time_limit_reached = deadline.is_some_and(|d| Instant::now() >= d);
+        let (mut walks, time_limit_reached) =
+            candidates_within(grid, &cover, start, &tour, Some(reference));
         // choose reads only the length and turns; the paper's walk itself joins the
         // candidates (moved, so the reference no longer borrows it)
         let reference = Reference {
@@ -138,15 +135,15 @@ impl Best {
     }
 }
 
-/// The engine's options from the plan's.
-fn tour_options(opts: &PlanOptions) -> TourOptions {
+/// The engine's options from the plan's, with the instant its search stops.
+fn tour_options(opts: &PlanOptions, deadline: Option<Instant>) -> TourOptions {
     TourOptions {
         connectivity: opts.connectivity,
         return_home: opts.return_home,
         effort: opts.effort,
         turn_weight: opts.turn_weight,
         end: opts.end,
-        deadline: None,
+        deadline,
     }
 }
 

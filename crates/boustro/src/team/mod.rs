@@ -428,14 +428,9 @@ impl<'a> TeamRun<'a> {
         old: Option<(&Split, &[Plan])>,
         effort: Effort,
     ) -> Result<Vec<Plan>, TeamError> {
-        // each plan gets the time left of the team's limit
-        let left = self
-            .deadline
-            .map(|d| d.saturating_duration_since(Instant::now()).as_secs_f64());
         let at = TeamOptions {
             plan: PlanOptions {
                 effort,
-                max_seconds: left,
                 ..self.opts.plan.clone()
             },
             ..self.opts.clone()
@@ -449,7 +444,24 @@ impl<'a> TeamRun<'a> {
                 }
                 let start = self.starts[i];
                 let whole = split.sizes[i] == self.part_size(start);
-                let mut plan = plan_area(self.grid, split, i, start, whole, &at, &self.segments)
+                // each plan gets the time left of the team's limit when it begins (more
+                // robots than threads begin one after another)
+                let timed;
+                let at = match self.deadline {
+                    None => &at,
+                    Some(d) => {
+                        let left = d.saturating_duration_since(Instant::now()).as_secs_f64();
+                        timed = TeamOptions {
+                            plan: PlanOptions {
+                                max_seconds: Some(left),
+                                ..at.plan.clone()
+                            },
+                            ..at.clone()
+                        };
+                        &timed
+                    }
+                };
+                let mut plan = plan_area(self.grid, split, i, start, whole, at, &self.segments)
                     .map_err(|source| TeamError::Plan { robot: i, source })?;
                 // (the options as given, not the time that was left)
                 plan.options.max_seconds = self.opts.plan.max_seconds;

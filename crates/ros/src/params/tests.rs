@@ -300,13 +300,14 @@ fn every_parameter_sets_its_option() {
     s.apply(&rule("connectivity", ParamValue::String("4".into())))
         .unwrap();
     assert_eq!(s.plan.connectivity, Connectivity::Four);
-    // 0 seconds is no limit; a negative limit is refused
+    // an integer for seconds, 0 a limit reached at once (as on the command line); a
+    // negative limit is refused
     s.apply(&rule("max_seconds", ParamValue::Integer(3)))
         .unwrap();
     assert_eq!(s.plan.max_seconds, Some(3.0));
     s.apply(&rule("max_seconds", ParamValue::Double(0.0)))
         .unwrap();
-    assert_eq!(s.plan.max_seconds, None);
+    assert_eq!(s.plan.max_seconds, Some(0.0));
     assert!(
         s.apply(&rule("max_seconds", ParamValue::Double(-1.0)))
             .is_err()

@@ -30,6 +30,8 @@ use crate::board::{DIAGONAL, STRAIGHT};
 use std::collections::VecDeque;
 use std::time::Instant;
 
+pub(crate) use crate::past;
+
 mod metric;
 mod moves;
 mod order;
@@ -328,11 +330,6 @@ fn search<O: Positions>(
 /// Kicks, and links taken from a descent's work list, between two looks at the clock
 /// when there is a deadline (a look costs about as much as a few candidate moves).
 const DEADLINE_EVERY: usize = 64;
-
-/// Whether `deadline` has passed.
-fn past(deadline: Option<Instant>) -> bool {
-    deadline.is_some_and(|d| Instant::now() >= d)
-}
 
 /// Heading of the link `a -> b`: the direction index of a unit step, or `JUMP`.
 const JUMP: u8 = 255;
