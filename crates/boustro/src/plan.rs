@@ -39,7 +39,8 @@ pub struct PlanOptions {
 
 impl PlanOptions {
     /// The instant at which a search begun at `start` stops, from
-    /// [`PlanOptions::max_seconds`].
+    /// [`PlanOptions::max_seconds`]: `None` without a limit, or for one infinite or too
+    /// long to count; an error for a negative one or NaN.
     ///
     /// ```
     /// use boustro::PlanOptions;

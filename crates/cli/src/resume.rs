@@ -2,7 +2,8 @@
 //! left of a plan from where the robot is, on the map as it is now.
 //!
 //! The plan's JSON says what it covers (its `cover` runs), on which map (`map_file`,
-//! `map_hash`) and under which zones and options; `--done N` or `--covered FILE` say
+//! `map_hash`) and under which zones and options (all but `max_seconds`, which is this
+//! run's own); `--done N` or `--covered FILE` say
 //! what is done; the rest goes to [`boustro::replan`], and the result is written in every
 //! format `plan` writes.
 

@@ -327,10 +327,13 @@ fn print_summary(
             .count();
         out!(
             "time limit  {limit} s: {}",
-            if team.timings.time_limit_reached {
+            if team.timings.time_limit_reached && cut > 0 {
                 format!(
-                    "reached, the plan was cut short ({cut} of {k} walks' searches; another run may give other walks)"
+                    "reached, {cut} of {k} walks' searches were cut short (another run may give other walks)"
                 )
+            } else if team.timings.time_limit_reached {
+                "reached, the planning rounds stopped early (another run may give other walks)"
+                    .to_string()
             } else {
                 "not reached (nothing was cut short)".to_string()
             }

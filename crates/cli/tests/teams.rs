@@ -295,10 +295,7 @@ fn a_time_limit_on_a_team_is_reported() {
     let o = boustro(&["plan", "maps/h3.map", "--robots", "3", "--max-seconds", "0"]);
     assert_ok(&o);
     let out = stdout(&o);
-    assert!(
-        out.contains("time limit  0 s: reached, the plan was cut short"),
-        "{out}"
-    );
+    assert!(out.contains("time limit  0 s: reached, "), "{out}");
     assert!(out.contains("validator   valid"), "{out}");
     let o = boustro(&[
         "plan",

@@ -289,11 +289,11 @@ impl Quick<'_> {
         search: &mut Search,
         walks: &mut Vec<Vec<Cell>>,
     ) {
-        if out_of_time(self.opts) {
+        let small = self.board.targets <= QUICK_KICKS_UPTO;
+        if small && out_of_time(self.opts) {
             walks.push(shortest);
             return;
         }
-        let small = self.board.targets <= QUICK_KICKS_UPTO;
         let plain =
             (small && (reference.is_none() || self.opts.turn_weight > 0.0)).then(|| ids.clone());
         match reference {
@@ -624,8 +624,10 @@ pub(crate) fn thorough(
     let mut m_cols = tsp::Metric::new(&t_board, &base);
     // the length variant's order, for the continuation below
     let mut finals: Vec<(bool, Vec<u32>)> = Vec::new();
-    for &(turn, turn_links, per_cell, descend_all) in &variants {
-        if out_of_time(opts) {
+    for (v, &(turn, turn_links, per_cell, descend_all)) in variants.iter().enumerate() {
+        // (the first always runs once the tables are made: with the time gone its
+        // descents stop at once, and it gives the best construction's walk)
+        if v > 0 && out_of_time(opts) {
             break;
         }
         let params = if turn_links {
@@ -702,11 +704,8 @@ pub(crate) fn thorough(
                     (turn, ids.clone(), t0)
                 };
                 for _ in 0..BISECTIONS {
-                    if out_of_time(opts) {
-                        break;
-                    }
                     let c = c_few.midpoint(c_more);
-                    if c == c_few || c == c_more {
+                    if c == c_few || c == c_more || out_of_time(opts) {
                         break;
                     }
                     let mut probe = order.clone();

@@ -328,7 +328,8 @@ pub fn plan_team(grid: &Grid, starts: &[Cell], opts: &TeamOptions) -> Result<Tea
     // at the effort asked for, the longest walk's area shrunk round by round
     let (split, depth) = if opts.plan.effort != Effort::Fast && k > 1 {
         let (s, d, quick) = run.balanced(split, depth, Effort::Fast, QUICK_ROUNDS, false)?;
-        if run.timings.time_limit_reached {
+        if run.timings.time_limit_reached || run.deadline.is_some_and(|d| Instant::now() >= d) {
+            run.timings.time_limit_reached = true;
             // out of time already: the quick plans are the answer
             return Ok(run.finish(s, quick));
         }
