@@ -408,3 +408,41 @@ fn a_passed_deadline_makes_no_move() {
         }
     }
 }
+
+/// A deadline that passes during the search (wherever that is: a descent, a kick, its
+/// undoing) leaves a valid order: a permutation with the start first, never worse than
+/// the order given.
+#[test]
+fn a_deadline_passing_mid_search_leaves_a_valid_order() {
+    let g = boustro::generate::random(60, 60, 0.2, 5);
+    let start = g.free_cells().next().unwrap();
+    let r = reachable(&g, start);
+    let b = Board::new(&g, &r, Connectivity::Eight);
+    for turn in [0, 8] {
+        let params = Params {
+            turn,
+            turn_links: turn > 0,
+            ..Params::default()
+        };
+        let mut m = Metric::new(&b, &params);
+        let poor: Vec<u32> = (0..m.len() as u32).collect();
+        let before = objective(&mut m, &poor, turn);
+        for micros in [0, 50, 200, 1000, 5000, 20_000] {
+            let deadline = std::time::Instant::now() + std::time::Duration::from_micros(micros);
+            let timed = Params {
+                deadline: Some(deadline),
+                ..params
+            };
+            let mut seq = poor.clone();
+            improve(&mut m, &mut seq, false, &timed, 2000);
+            let mut sorted = seq.clone();
+            sorted.sort_unstable();
+            assert_eq!(sorted, poor, "turn {turn}, {micros} us: a permutation");
+            assert_eq!(seq[0], 0, "the start stays first");
+            assert!(
+                objective(&mut m, &seq, turn) <= before,
+                "turn {turn}, {micros} us"
+            );
+        }
+    }
+}
