@@ -269,19 +269,19 @@ pub(crate) fn parse_effort(text: &str) -> Result<Effort, String> {
 }
 
 fn parse_turn_weight(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(w) if w.is_finite() && w >= 0.0 => Ok(w),
-        _ => Err(format!(
-            "expected a number of at least 0 (for example 0.5), found {text:?}"
-        )),
-    }
+    parse_at_least_zero(text, "a number", "0.5")
 }
 
 pub(crate) fn parse_seconds(text: &str) -> Result<f64, String> {
+    parse_at_least_zero(text, "a number of seconds", "2.5")
+}
+
+/// A finite number of at least 0, or the error naming `what` with an `example`.
+fn parse_at_least_zero(text: &str, what: &str, example: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
-        Ok(s) if s.is_finite() && s >= 0.0 => Ok(s),
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
         _ => Err(format!(
-            "expected a number of seconds of at least 0 (for example 2.5), found {text:?}"
+            "expected {what} of at least 0 (for example {example}), found {text:?}"
         )),
     }
 }

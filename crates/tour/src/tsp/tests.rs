@@ -13,6 +13,16 @@ fn board(text: &str) -> (Grid, Board) {
     (g, b)
 }
 
+/// The search's parameters at turn cost `turn` (moves from turning links too when it
+/// is above 0).
+fn at_turn(turn: u32) -> Params {
+    Params {
+        turn,
+        turn_links: turn > 0,
+        ..Params::default()
+    }
+}
+
 #[test]
 fn moves_never_worsen_and_delta_is_exact() {
     let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
@@ -45,11 +55,7 @@ fn moves_never_worsen_and_delta_is_exact() {
 fn closed_tours_keep_the_start_at_both_ends() {
     let (_, b) = board("........\n..#.....\n........\n....#...\n........\n.#......");
     for turn in [0, 8, 29] {
-        let params = Params {
-            turn,
-            turn_links: turn > 0,
-            ..Params::default()
-        };
+        let params = at_turn(turn);
         let mut m = Metric::new(&b, &params);
         // row-major, always left to right, then back to the start
         let n = m.len() as u32;
@@ -368,11 +374,7 @@ fn a_passed_deadline_makes_no_move() {
     let now = std::time::Instant::now();
     let later = now + std::time::Duration::from_secs(3600);
     for turn in [0, 8] {
-        let params = Params {
-            turn,
-            turn_links: turn > 0,
-            ..Params::default()
-        };
+        let params = at_turn(turn);
         let mut m = Metric::new(&b, &params);
         let poor: Vec<u32> = (0..m.len() as u32).collect();
         let run = |m: &mut Metric<'_>, deadline, kicks| {
@@ -419,11 +421,7 @@ fn a_deadline_passing_mid_search_leaves_a_valid_order() {
     let r = reachable(&g, start);
     let b = Board::new(&g, &r, Connectivity::Eight);
     for turn in [0, 8] {
-        let params = Params {
-            turn,
-            turn_links: turn > 0,
-            ..Params::default()
-        };
+        let params = at_turn(turn);
         let mut m = Metric::new(&b, &params);
         let poor: Vec<u32> = (0..m.len() as u32).collect();
         let before = objective(&mut m, &poor, turn);
