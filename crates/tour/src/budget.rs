@@ -103,7 +103,9 @@ fn hint_candidate(
 /// many, and not the second if the first's walk has more than [`NEXT_HOPELESS`] times
 /// as many); if none has, the reference's own order (when the reference is within
 /// [`REF_REACH`] of the shortest) and a row sweep's, each descended at turn cost
-/// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns; without a reference or with a turn weight,
+/// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns, the shorter
+/// of them that [`crate::choose`] would return polished at [`REF_POLISH_TURN`] and
+/// shortened again; without a reference or with a turn weight,
 /// also the shortest order descended at [`DEFAULT_TURN`] in full (so every weight above
 /// 0 chooses among the same walks). One neighbour table serves them all.
 pub(crate) fn quick(
@@ -313,7 +315,8 @@ impl Quick<'_> {
     /// more once one has (none if the shortest beats them already, or has more than
     /// [`HOPELESS_TURNS`] times as many; no second if the first's walk has more than
     /// [`NEXT_HOPELESS`] times as many); then, if none has, the reference's own order
-    /// and a row sweep's, kept to few turns.
+    /// and a row sweep's, kept to few turns, and the shorter of their walks that the 5 %
+    /// rule would choose polished.
     fn goal_walks(
         &mut self,
         mut ids: Vec<u32>,
@@ -365,10 +368,38 @@ impl Quick<'_> {
         if score(&self.walk(&sweep, search)).0 <= REF_REACH * length {
             few.push(sweep);
         }
+        // the shortest of their walks that the 5 % rule would choose (fewer turns than
+        // the reference's, near enough to the shortest walk), with its order
+        let mut chosen: Option<(f64, Vec<u32>)> = None;
         for mut ids in few {
             let keep = self.base.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
             walks.push(self.walk(&ids, search));
+            self.goal_descent(
+                &mut ids,
+                REF_SHORTEN_TURN,
+                below,
+                tsp::GoalMode::StayBelow,
+                search,
+            );
+            let w = self.walk(&ids, search);
+            let (l, t) = score(&w);
+            walks.push(w);
+            if t < below
+                && l <= length * (1.0 + crate::TURN_SLACK)
+                && chosen.as_ref().is_none_or(|(shortest_few, _)| l < *shortest_few)
+            {
+                chosen = Some((l, ids));
+            }
+        }
+        // that walk polished: the shortening stopped where every shorter order had as
+        // many turns as the reference's; a descent at a higher turn cost removes turns
+        // for a little length, and the shortening again spends them on more length
+        if let Some((_, mut ids)) = chosen
+            && !out_of_time(self.opts)
+        {
+            let remove = self.base.low_turn(REF_POLISH_TURN);
+            tsp::improve(&mut self.m, &mut ids, self.closed, &remove, 0);
             self.goal_descent(
                 &mut ids,
                 REF_SHORTEN_TURN,
@@ -422,6 +453,12 @@ const REF_TURN: u32 = 30;
 /// reference's ([`tsp::GoalMode::StayBelow`]; boxes seed 2 1.035 -> 1.015 x LB, H2
 /// 1.034 -> 1.023).
 const REF_SHORTEN_TURN: u32 = 10;
+
+/// Turn cost (step-cost units) of [`quick`]'s polish of the few-turn walk it will
+/// return: a descent that removes some turns between two shortenings at
+/// [`REF_SHORTEN_TURN`] (turtlebot3 4-connected 1.0313 -> 1.0295 x LB, H2 1.0235 ->
+/// 1.0204; at 20 and 30 about as good or worse).
+const REF_POLISH_TURN: u32 = 25;
 
 /// [`quick`] descends the reference's order (or a row sweep's) only when its walk is at
 /// most this many times the shortest walk's length (the descents that keep its turns

@@ -264,7 +264,7 @@ pub(crate) fn past(deadline: Option<Instant>) -> bool {
 
 /// With `turn_weight` 0, how much longer than the shortest candidate (relatively) a
 /// walk with fewer turns than the paper's may be and still be preferred.
-const TURN_SLACK: f64 = 0.05;
+pub(crate) const TURN_SLACK: f64 = 0.05;
 
 /// Every candidate walk (as cells, with the return home if asked), by the budget of
 /// `opts.effort` ([`Effort`]); [`choose`] decides between them with the user's
