@@ -418,6 +418,43 @@ fn targets_met_on_mazes_and_fewer_turns() {
     );
 }
 
+/// The indoor target where it is met at the map's own cells: the turtlebot3
+/// map, 4-connected from the robot-map start (as `cargo xtask scaling` plans it), at
+/// most 1.03 x the lower bound with fewer turns than `paper`'s (the few-turn walk the
+/// 5 % rule returns, polished).
+#[test]
+fn turtlebot3_own_cells_within_the_indoor_target() {
+    let Some(dir) = shared_maps() else {
+        return;
+    };
+    let prepared = boustro::robot::prepare(
+        &dir.join("ros/turtlebot3/map.yaml"),
+        &boustro::robot::PrepareOptions::default(),
+    )
+    .unwrap();
+    let grid = prepared.grid().clone();
+    let start = boustro::robot::start_in_largest_area(&grid).unwrap();
+    let c = Case {
+        name: "turtlebot3 own cells".into(),
+        grid,
+        start,
+    };
+    let opts = PlanOptions {
+        connectivity: boustro::Connectivity::Four,
+        ..PlanOptions::default()
+    };
+    let (_, rb, _) = run("best", &c, &opts);
+    let (_, rp, _) = run("paper", &c, &opts);
+    assert!(
+        rb.length_over_lower_bound <= 1.03 && rb.turns < rp.turns,
+        "{}: {} x LB, {} turns against paper's {}",
+        c.name,
+        rb.length_over_lower_bound,
+        rb.turns,
+        rp.turns
+    );
+}
+
 /// The 5 % rule on the robot maps and a seed of every family: the walk returned is the
 /// shortest found (`--turn-weight` 0.000001 returns that), or at most 5 % longer with
 /// fewer turns than `paper`'s; on the depot at 0.3 m, where the shortest walk has about

@@ -368,9 +368,8 @@ impl Quick<'_> {
         if score(&self.walk(&sweep, search)).0 <= REF_REACH * length {
             few.push(sweep);
         }
-        // the shortest of their walks that the 5 % rule would choose (fewer turns than
-        // the reference's, near enough to the shortest walk), with its order
-        let mut chosen: Option<(f64, Vec<u32>)> = None;
+        // the shortest of their walks with fewer turns than the reference's
+        let mut fewest: Option<(f64, Vec<u32>)> = None;
         for mut ids in few {
             let keep = self.base.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
@@ -386,12 +385,21 @@ impl Quick<'_> {
             let (l, t) = score(&w);
             walks.push(w);
             if t < below
-                && l <= length * (1.0 + crate::TURN_SLACK)
-                && chosen.as_ref().is_none_or(|(shortest_few, _)| l < *shortest_few)
+                && fewest
+                    .as_ref()
+                    .is_none_or(|(shortest_few, _)| l < *shortest_few)
             {
-                chosen = Some((l, ids));
+                fewest = Some((l, ids));
             }
         }
+        // polished only when it is the walk the 5 % rule returns (near enough to the
+        // shortest candidate), so the polish shortens that walk and never makes the
+        // rule prefer another
+        let shortest_candidate = walks
+            .iter()
+            .map(|w| score(w).0)
+            .fold(f64::INFINITY, f64::min);
+        let chosen = fewest.filter(|(l, _)| *l <= shortest_candidate * (1.0 + crate::TURN_SLACK));
         // that walk polished: the shortening stopped where every shorter order had as
         // many turns as the reference's; a descent at a higher turn cost removes turns
         // for a little length, and the shortening again spends them on more length
