@@ -540,7 +540,9 @@ pub fn document(rows: &[Row], note: Option<&str>, settings: &Settings, machine: 
                  kick a cell \
                  (a quarter to one by the waste over the lower bound the descent left) \
                  and low-turn descents (up to the first walk with fewer turns than \
-                 `paper`'s) up to 20 000 reachable cells, with a tenth of a kick a \
+                 `paper`'s; where none has them, `paper`'s order and a row sweep's \
+                 shortened below its turns, the shorter polished) up to 20 000 reachable \
+                 cells, with a tenth of a kick a \
                  cell (down to half, by the same waste) up to 200 000, and up to 8 000 000 with a descent by short moves first \
                  and then moves of any length (the order kept as a two-level list) with \
                  0.013 kicks a cell; greedy walks only beyond (then it is `--effort \

@@ -103,9 +103,10 @@ fn hint_candidate(
 /// many, and not the second if the first's walk has more than [`NEXT_HOPELESS`] times
 /// as many); if none has, the reference's own order (when the reference is within
 /// [`REF_REACH`] of the shortest) and a row sweep's, each descended at turn cost
-/// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns, the shorter
-/// of them that [`crate::choose`] would return polished at [`REF_POLISH_TURN`] and
-/// shortened again; without a reference or with a turn weight,
+/// [`REF_TURN`] and then at [`REF_SHORTEN_TURN`] while it keeps fewer turns (the shorter
+/// of the two, when no longer than the reference and within 5 % of the shortest walk,
+/// then polished: [`REF_POLISH_TURN`], then [`REF_SHORTEN_TURN`] again); without a
+/// reference or with a turn weight,
 /// also the shortest order descended at [`DEFAULT_TURN`] in full (so every weight above
 /// 0 chooses among the same walks). One neighbour table serves them all.
 pub(crate) fn quick(
@@ -315,8 +316,8 @@ impl Quick<'_> {
     /// more once one has (none if the shortest beats them already, or has more than
     /// [`HOPELESS_TURNS`] times as many; no second if the first's walk has more than
     /// [`NEXT_HOPELESS`] times as many); then, if none has, the reference's own order
-    /// and a row sweep's, kept to few turns, and the shorter of their walks that the 5 %
-    /// rule would choose polished.
+    /// and a row sweep's, kept to few turns, the shorter of their walks polished when
+    /// it is no longer than the reference and within 5 % of the shortest walk.
     fn goal_walks(
         &mut self,
         mut ids: Vec<u32>,
@@ -369,7 +370,7 @@ impl Quick<'_> {
             few.push(sweep);
         }
         // the shortest of their walks with fewer turns than the reference's
-        let mut fewest: Option<(f64, Vec<u32>)> = None;
+        let mut fewest: Option<((f64, usize), Vec<u32>)> = None;
         for mut ids in few {
             let keep = self.base.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
@@ -387,23 +388,26 @@ impl Quick<'_> {
             if t < below
                 && fewest
                     .as_ref()
-                    .is_none_or(|(shortest_few, _)| l < *shortest_few)
+                    .is_none_or(|((shortest_few, _), _)| l < *shortest_few)
             {
-                fewest = Some((l, ids));
+                fewest = Some(((l, t), ids));
             }
         }
-        // polished only when it is the walk the 5 % rule returns (near enough to the
-        // shortest candidate), so the polish shortens that walk and never makes the
-        // rule prefer another
-        let shortest_candidate = walks
+        // polished only when the 5 % rule can return it (no longer than the reference,
+        // near enough to the shortest walk), and kept only when shorter (or as long with
+        // fewer turns) and still with fewer turns than the reference: so the polish may
+        // shorten that walk but never lowers the length the rule measures from
+        let shortest_walk = walks
             .iter()
             .map(|w| score(w).0)
             .fold(f64::INFINITY, f64::min);
-        let chosen = fewest.filter(|(l, _)| *l <= shortest_candidate * (1.0 + crate::TURN_SLACK));
-        // that walk polished: the shortening stopped where every shorter order had as
-        // many turns as the reference's; a descent at a higher turn cost removes turns
-        // for a little length, and the shortening again spends them on more length
-        if let Some((_, mut ids)) = chosen
+        let eligible = fewest.filter(|((l, _), _)| {
+            *l <= reference.length && *l <= shortest_walk * (1.0 + crate::TURN_SLACK)
+        });
+        // the shortening stopped where every shorter order had as many turns as the
+        // reference's; a descent at a higher turn cost removes turns for a little
+        // length, and the shortening again spends them on more length
+        if let Some((before, mut ids)) = eligible
             && !out_of_time(self.opts)
         {
             let remove = self.base.low_turn(REF_POLISH_TURN);
@@ -415,7 +419,11 @@ impl Quick<'_> {
                 tsp::GoalMode::StayBelow,
                 search,
             );
-            walks.push(self.walk(&ids, search));
+            let w = self.walk(&ids, search);
+            let after = score(&w);
+            if after.1 < below && after.partial_cmp(&before) == Some(std::cmp::Ordering::Less) {
+                walks.push(w);
+            }
         }
     }
 
@@ -462,9 +470,9 @@ const REF_TURN: u32 = 30;
 /// 1.034 -> 1.023).
 const REF_SHORTEN_TURN: u32 = 10;
 
-/// Turn cost (step-cost units) of [`quick`]'s polish of the few-turn walk it will
-/// return: a descent that removes some turns between two shortenings at
-/// [`REF_SHORTEN_TURN`] (turtlebot3 4-connected 1.0313 -> 1.0295 x LB, H2 1.0235 ->
+/// Turn cost (step-cost units) of [`quick`]'s polish of the shorter few-turn walk from
+/// the reference's order or a row sweep's: a descent that removes some turns between
+/// two shortenings at [`REF_SHORTEN_TURN`] (turtlebot3 4-connected 1.0313 -> 1.0295 x LB, H2 1.0235 ->
 /// 1.0204; at 20 and 30 about as good or worse).
 const REF_POLISH_TURN: u32 = 25;
 

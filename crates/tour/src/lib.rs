@@ -278,8 +278,9 @@ pub(crate) const TURN_SLACK: f64 = 0.05;
 /// - `normal` (the default): the greedy constructions, the shortest improved for length
 ///   by 2-opt, Or-opt, Or-3opt and kicks, then on maps up to 20 000 cells low-turn descents;
 ///   with a `reference`, these stop at the first walk with fewer turns than the
-///   reference's, and where none has, the reference's own walk is descended keeping
-///   its turns few; with a `turn_weight` (or no reference) also the shortest order
+///   reference's, and where none has, the reference's own walk and a row sweep's are
+///   descended keeping their turns few (the shorter polished when the 5 % rule can
+///   return it); with a `turn_weight` (or no reference) also the shortest order
 ///   descended at a turn cost in full, so that every weight above 0 chooses among the
 ///   same walks and a larger one never picks more turns.
 /// - `fast`: the greedy walks alone.
