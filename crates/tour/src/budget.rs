@@ -375,13 +375,7 @@ impl Quick<'_> {
             let keep = self.base.low_turn(REF_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &keep, 0);
             walks.push(self.walk(&ids, search));
-            self.goal_descent(
-                &mut ids,
-                REF_SHORTEN_TURN,
-                below,
-                tsp::GoalMode::StayBelow,
-                search,
-            );
+            self.shorten_below(&mut ids, below, search);
             let w = self.walk(&ids, search);
             let (l, t) = score(&w);
             walks.push(w);
@@ -412,19 +406,25 @@ impl Quick<'_> {
         {
             let remove = self.base.low_turn(REF_POLISH_TURN);
             tsp::improve(&mut self.m, &mut ids, self.closed, &remove, 0);
-            self.goal_descent(
-                &mut ids,
-                REF_SHORTEN_TURN,
-                below,
-                tsp::GoalMode::StayBelow,
-                search,
-            );
+            self.shorten_below(&mut ids, below, search);
             let w = self.walk(&ids, search);
             let after = score(&w);
             if after.1 < below && after.partial_cmp(&before) == Some(std::cmp::Ordering::Less) {
                 walks.push(w);
             }
         }
+    }
+
+    /// The shortening of a few-turn order: a descent at [`REF_SHORTEN_TURN`] kept to
+    /// walks of fewer than `below` turns ([`tsp::GoalMode::StayBelow`]).
+    fn shorten_below(&mut self, ids: &mut [u32], below: usize, search: &mut Search) {
+        self.goal_descent(
+            ids,
+            REF_SHORTEN_TURN,
+            below,
+            tsp::GoalMode::StayBelow,
+            search,
+        );
     }
 
     /// A low-turn descent of `ids` at turn cost `turn`, kept to walks of fewer than
